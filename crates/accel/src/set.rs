@@ -1,0 +1,69 @@
+use geometry::{Aabb, Hit, Primitive, Ray, Real};
+
+/// The primitives an accelerator is built over, addressed by index.
+///
+/// A slice of any [`Primitive`] is a set; a scene that mixes kinds implements this directly
+/// (for example triangles first, then spheres), so that trees never learn what they hold.
+pub trait PrimitiveSet: Sync {
+    /// Number of primitives; indices run over `0..len()`.
+    fn len(&self) -> usize;
+
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Bounds of primitive `i`.
+    fn bounds(&self, i: u32) -> Aabb;
+
+    /// Bounds of the part of primitive `i` inside `cell` (see [`Primitive::clipped_bounds`]).
+    fn clipped_bounds(&self, i: u32, cell: &Aabb) -> Aabb;
+
+    /// The nearest intersection of primitive `i` with `0 < t <= t_max`.
+    fn intersect(&self, i: u32, ray: &Ray, t_max: Real) -> Option<Hit>;
+}
+
+impl<P: Primitive + Sync> PrimitiveSet for [P] {
+    #[inline]
+    fn len(&self) -> usize {
+        <[P]>::len(self)
+    }
+
+    #[inline]
+    fn bounds(&self, i: u32) -> Aabb {
+        self[i as usize].bounds()
+    }
+
+    #[inline]
+    fn clipped_bounds(&self, i: u32, cell: &Aabb) -> Aabb {
+        self[i as usize].clipped_bounds(cell)
+    }
+
+    #[inline]
+    fn intersect(&self, i: u32, ray: &Ray, t_max: Real) -> Option<Hit> {
+        self[i as usize]
+            .intersect(ray, t_max)
+            .map(|h| Hit::new(i, h))
+    }
+}
+
+impl<P: Primitive + Sync> PrimitiveSet for Vec<P> {
+    #[inline]
+    fn len(&self) -> usize {
+        self.as_slice().len()
+    }
+
+    #[inline]
+    fn bounds(&self, i: u32) -> Aabb {
+        self.as_slice().bounds(i)
+    }
+
+    #[inline]
+    fn clipped_bounds(&self, i: u32, cell: &Aabb) -> Aabb {
+        self.as_slice().clipped_bounds(i, cell)
+    }
+
+    #[inline]
+    fn intersect(&self, i: u32, ray: &Ray, t_max: Real) -> Option<Hit> {
+        self.as_slice().intersect(i, ray, t_max)
+    }
+}

@@ -1,0 +1,151 @@
+use crate::{Aabb, PrimHit, Primitive, Ray, Real, Vec3};
+
+/// An analytic sphere (16 bytes in f32).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sphere {
+    pub center: Vec3,
+    pub radius: Real,
+}
+
+impl Sphere {
+    pub fn new(center: Vec3, radius: Real) -> Self {
+        Sphere { center, radius }
+    }
+
+    /// Ray/sphere intersection after Haines, Günther and Akenine-Möller, "Precision Improvements
+    /// for Ray/Sphere Intersection", Ray Tracing Gems, ch. 7 (2019).
+    ///
+    /// # Numerical robustness
+    /// The textbook discriminant `b² - ac` cancels catastrophically when the sphere is small
+    /// against its distance (and `c = |f|² - r²` when it is huge near the origin). Here the
+    /// discriminant is `r² - |f - (f·d̂)d̂|²`, the squared distance from the centre to the ray's
+    /// closest point, which stays accurate in both cases; the roots come from the stable
+    /// `q = -b - sign(b)√Δ`, `t0 = c/q`, `t1 = q/a` pair. The direction need not be normalised.
+    /// A ray that only grazes the sphere (Δ = 0) hits it once; no NaN is returned.
+    #[inline]
+    pub fn intersect_precise(&self, ray: &Ray, t_max: Real) -> Option<PrimHit> {
+        let f = ray.origin - self.center;
+        let d = ray.dir;
+        let a = d.dot(d);
+        let b = -f.dot(d); // The ray's closest approach is at t = b / a.
+        let r2 = self.radius * self.radius;
+        let l = f + d * (b / a);
+        let disc = r2 - l.dot(l);
+        if !(disc >= 0.0) {
+            return None;
+        }
+        let q = b + (a * disc).sqrt().copysign(b);
+        let c = f.dot(f) - r2;
+        let (t0, t1) = if q == 0.0 {
+            // b == 0 and a tangent ray: the single root is at the closest approach.
+            (b / a, b / a)
+        } else {
+            let (x, y) = (c / q, q / a);
+            if x <= y {
+                (x, y)
+            } else {
+                (y, x)
+            }
+        };
+        let t = if t0 > 0.0 { t0 } else { t1 };
+        (t > 0.0 && t <= t_max).then_some(PrimHit { t, u: 0.0, v: 0.0 })
+    }
+}
+
+impl Primitive for Sphere {
+    #[inline]
+    fn bounds(&self) -> Aabb {
+        let r = Vec3::splat(self.radius.abs());
+        Aabb::new(self.center - r, self.center + r)
+    }
+
+    /// The sphere's box intersected with the cell (tight clipping of spheres buys little).
+    fn clipped_bounds(&self, cell: &Aabb) -> Aabb {
+        let b = self.bounds().intersection(*cell);
+        if b.is_empty() {
+            Aabb::EMPTY
+        } else {
+            b
+        }
+    }
+
+    #[inline]
+    fn intersect(&self, ray: &Ray, t_max: Real) -> Option<PrimHit> {
+        self.intersect_precise(ray, t_max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn small_sphere_far_away_is_hit_where_it_is() {
+        // Radius 1 at distance 1e5: the textbook discriminant loses all its bits here in f32.
+        let s = Sphere::new(Vec3::new(0.0, 0.0, 1.0e5), 1.0);
+        let r = Ray::new(Vec3::ZERO, Vec3::Z);
+        let h = s.intersect_precise(&r, Real::INFINITY).expect("hit");
+        assert!((h.t - (1.0e5 - 1.0)).abs() <= 0.02, "t = {}", h.t);
+        // Off-centre by 0.5: the hit is at 1e5 - sqrt(0.75).
+        let r = Ray::new(Vec3::new(0.5, 0.0, 0.0), Vec3::Z);
+        let h = s.intersect_precise(&r, Real::INFINITY).expect("hit");
+        assert!(
+            (h.t - (1.0e5 - 0.75f32.sqrt())).abs() <= 0.02,
+            "t = {}",
+            h.t
+        );
+        // Just outside the silhouette: a miss.
+        let r = Ray::new(Vec3::new(1.01, 0.0, 0.0), Vec3::Z);
+        assert!(s.intersect_precise(&r, Real::INFINITY).is_none());
+        // Not normalised: the same point, half the parameter.
+        let r = Ray::new(Vec3::ZERO, Vec3::Z * 2.0);
+        let h = s.intersect_precise(&r, Real::INFINITY).unwrap();
+        assert!((h.t * 2.0 - (1.0e5 - 1.0)).abs() <= 0.02);
+    }
+
+    #[test]
+    fn huge_sphere_near_the_origin_is_hit_where_it_is() {
+        // Radius 1e6 centred 1e6 + 1 below the origin: its top is at distance 1.
+        let s = Sphere::new(Vec3::new(0.0, 0.0, -1.0e6 - 1.0), 1.0e6);
+        let r = Ray::new(Vec3::ZERO, -Vec3::Z);
+        let h = s.intersect_precise(&r, Real::INFINITY).expect("hit");
+        // f32 spacing at 1e6 is 0.0625, the bound of any f32 representation of this sphere.
+        assert!((h.t - 1.0).abs() <= 0.07, "t = {}", h.t);
+        let r = Ray::new(Vec3::new(100.0, 0.0, 0.0), -Vec3::Z);
+        let h = s.intersect_precise(&r, Real::INFINITY).expect("hit");
+        let expect = 1.0 + (1.0e6f64 - (1.0e12f64 - 1.0e4).sqrt()) as f32;
+        assert!((h.t - expect).abs() <= 0.07, "t = {} vs {}", h.t, expect);
+    }
+
+    #[test]
+    fn inside_tangent_and_behind() {
+        let s = Sphere::new(Vec3::ZERO, 1.0);
+        let r = Ray::new(Vec3::ZERO, Vec3::X);
+        assert_eq!(s.intersect_precise(&r, Real::INFINITY).unwrap().t, 1.0);
+        let r = Ray::new(Vec3::new(-2.0, 1.0, 0.0), Vec3::X);
+        assert_eq!(s.intersect_precise(&r, Real::INFINITY).unwrap().t, 2.0);
+        let r = Ray::new(Vec3::new(2.0, 0.0, 0.0), Vec3::X);
+        assert!(s.intersect_precise(&r, Real::INFINITY).is_none());
+        let r = Ray::new(Vec3::new(-3.0, 0.0, 0.0), Vec3::X);
+        assert!(s.intersect_precise(&r, 1.5).is_none());
+    }
+
+    proptest! {
+        #[test]
+        fn hit_point_is_on_the_sphere(
+            c in prop::array::uniform3(-10.0f32..10.0), r in 0.01f32..5.0,
+            o in prop::array::uniform3(-20.0f32..20.0), d in prop::array::uniform3(-1.0f32..1.0),
+        ) {
+            let s = Sphere::new(c.into(), r);
+            let d = Vec3::from(d);
+            prop_assume!(d.length() > 1e-3);
+            let ray = Ray::new(o.into(), d);
+            if let Some(h) = s.intersect_precise(&ray, Real::INFINITY) {
+                prop_assert!(h.t.is_finite() && h.t > 0.0);
+                let dist = (ray.at(h.t) - s.center).length();
+                prop_assert!((dist - r).abs() <= 1e-4 * (40.0 + r), "dist {} r {}", dist, r);
+            }
+        }
+    }
+}

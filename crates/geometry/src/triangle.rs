@@ -1,0 +1,369 @@
+use crate::{Aabb, PrimHit, Primitive, Ray, Real, Vec3};
+
+/// A triangle given by its three vertices (36 bytes in f32).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Triangle {
+    pub v: [Vec3; 3],
+}
+
+impl Triangle {
+    pub fn new(a: Vec3, b: Vec3, c: Vec3) -> Self {
+        Triangle { v: [a, b, c] }
+    }
+
+    /// The unnormalised geometric normal `(v1 - v0) x (v2 - v0)`; zero for degenerate triangles.
+    pub fn normal(&self) -> Vec3 {
+        (self.v[1] - self.v[0]).cross(self.v[2] - self.v[0])
+    }
+
+    /// Watertight ray/triangle intersection after Woop, Benthin and Wald, "Watertight
+    /// Ray/Triangle Intersection", JCGT 2(1), 2013.
+    ///
+    /// The vertices are translated to the ray origin and sheared so that the ray becomes the +z
+    /// axis; the 2D edge functions `U, V, W` then decide the hit with no epsilon.
+    ///
+    /// # Numerical robustness
+    /// Edge functions that evaluate to exactly zero are recomputed in f64 (the paper's fallback),
+    /// so a ray through a shared edge or vertex is decided the same way for every triangle that
+    /// shares it (no cracks); an edge-ownership rule then gives such a ray to exactly one of the
+    /// neighbours (no double hits), whatever their winding. A
+    /// degenerate (zero-area) triangle has `U + V + W == 0` and is never hit; no division by zero
+    /// happens before that check, so no NaN leaves this function.
+    #[inline]
+    pub fn intersect_watertight(&self, ray: &Ray, t_max: Real) -> Option<PrimHit> {
+        let (kx, ky, kz) = (ray.kx, ray.ky, ray.kz);
+        let a = self.v[0] - ray.origin;
+        let b = self.v[1] - ray.origin;
+        let c = self.v[2] - ray.origin;
+        let ax = a[kx] - ray.sx * a[kz];
+        let ay = a[ky] - ray.sy * a[kz];
+        let bx = b[kx] - ray.sx * b[kz];
+        let by = b[ky] - ray.sy * b[kz];
+        let cx = c[kx] - ray.sx * c[kz];
+        let cy = c[ky] - ray.sy * c[kz];
+        let mut u = cx * by - cy * bx;
+        let mut v = ax * cy - ay * cx;
+        let mut w = bx * ay - by * ax;
+        if u == 0.0 || v == 0.0 || w == 0.0 {
+            let (ax, ay, bx, by, cx, cy) = (
+                f64::from(ax),
+                f64::from(ay),
+                f64::from(bx),
+                f64::from(by),
+                f64::from(cx),
+                f64::from(cy),
+            );
+            u = (cx * by - cy * bx) as Real;
+            v = (ax * cy - ay * cx) as Real;
+            w = (bx * ay - by * ax) as Real;
+        }
+        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+            return None;
+        }
+        let det = u + v + w;
+        if det == 0.0 {
+            return None;
+        }
+        // On an edge (an edge function exactly zero): a tie-break in the style of the top-left
+        // rule of rasterisers gives the edge to exactly one of the two triangles sharing it,
+        // whatever their winding, so rays through edges and vertices hit one neighbour only.
+        if u == 0.0 || v == 0.0 || w == 0.0 {
+            let s = det.signum();
+            if (u == 0.0 && !owns_edge(cx - bx, cy - by, s))
+                || (v == 0.0 && !owns_edge(ax - cx, ay - cy, s))
+                || (w == 0.0 && !owns_edge(bx - ax, by - ay, s))
+            {
+                return None;
+            }
+        }
+        let az = ray.sz * a[kz];
+        let bz = ray.sz * b[kz];
+        let cz = ray.sz * c[kz];
+        let t_scaled = u * az + v * bz + w * cz;
+        let inv_det = 1.0 / det;
+        let t = t_scaled * inv_det;
+        // NaN fails both comparisons: it is a miss.
+        if !(t > 0.0 && t <= t_max) {
+            return None;
+        }
+        Some(PrimHit {
+            t,
+            u: v * inv_det,
+            v: w * inv_det,
+        })
+    }
+
+    /// Bounds of the triangle clipped to `cell` ("perfect splits", Wald & Havran 2006), rounded
+    /// outward so that they never cut the true triangle out.
+    pub fn clip_to(&self, cell: &Aabb) -> Aabb {
+        let tight = self.bounds().intersection(*cell);
+        if tight.is_empty() {
+            return Aabb::EMPTY;
+        }
+        if self.v.iter().all(|&p| cell.contains(p)) {
+            return tight;
+        }
+        // Clip against a slightly widened cell so that rounding in the interpolation cannot lose
+        // a sliver that touches the cell; the result is then cut back to the tight box.
+        match clip_polygon_bounds(&self.v, &widen_by_ulps(*cell)) {
+            None => Aabb::EMPTY,
+            Some(b) => widen_by_ulps(b).intersection(tight),
+        }
+    }
+}
+
+/// Whether a triangle owns the edge with 2D (sheared) direction `(ex, ey)`, given the sign of its
+/// determinant. Flipping the edge or the orientation flips the answer, so of two triangles that
+/// share an edge exactly one owns it.
+#[inline]
+fn owns_edge(ex: Real, ey: Real, sign: Real) -> bool {
+    let (ex, ey) = (ex * sign, ey * sign);
+    ey > 0.0 || (ey == 0.0 && ex > 0.0)
+}
+
+/// Moves each bound outward by a few units in the last place of the box's magnitude, covering the
+/// rounding of the clipping interpolation.
+fn widen_by_ulps(b: Aabb) -> Aabb {
+    let mag = b.min.abs().max(b.max.abs());
+    let pad = mag * (8.0 * Real::EPSILON) + Vec3::splat(Real::MIN_POSITIVE);
+    Aabb::new(b.min - pad, b.max + pad)
+}
+
+/// Sutherland-Hodgman clipping of a convex polygon against the six planes of `cell`; returns the
+/// bounds of what is left, or `None` when nothing is.
+pub fn clip_polygon_bounds(poly: &[Vec3], cell: &Aabb) -> Option<Aabb> {
+    // A triangle clipped by 6 planes has at most 9 vertices.
+    const CAP: usize = 16;
+    let mut cur = [Vec3::ZERO; CAP];
+    let mut n = poly.len().min(CAP);
+    cur[..n].copy_from_slice(&poly[..n]);
+    let mut next = [Vec3::ZERO; CAP];
+    for axis in 0..3 {
+        for (bound, keep_below) in [(cell.min[axis], false), (cell.max[axis], true)] {
+            let inside = |p: Vec3| {
+                if keep_below {
+                    p[axis] <= bound
+                } else {
+                    p[axis] >= bound
+                }
+            };
+            let mut m = 0;
+            for i in 0..n {
+                let p = cur[i];
+                let q = cur[(i + 1) % n];
+                let (pin, qin) = (inside(p), inside(q));
+                if pin && m < CAP {
+                    next[m] = p;
+                    m += 1;
+                }
+                if pin != qin && m < CAP {
+                    let s = (bound - p[axis]) / (q[axis] - p[axis]);
+                    let mut x = p + (q - p) * s;
+                    x[axis] = bound;
+                    next[m] = x;
+                    m += 1;
+                }
+            }
+            n = m;
+            if n == 0 {
+                return None;
+            }
+            std::mem::swap(&mut cur, &mut next);
+        }
+    }
+    Some(Aabb::from_points(cur[..n].iter().copied()))
+}
+
+impl Primitive for Triangle {
+    #[inline]
+    fn bounds(&self) -> Aabb {
+        Aabb::from_points(self.v)
+    }
+
+    fn clipped_bounds(&self, cell: &Aabb) -> Aabb {
+        self.clip_to(cell)
+    }
+
+    #[inline]
+    fn intersect(&self, ray: &Ray, t_max: Real) -> Option<PrimHit> {
+        self.intersect_watertight(ray, t_max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn tri(a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> Triangle {
+        Triangle::new(a.into(), b.into(), c.into())
+    }
+
+    #[test]
+    fn hits_the_inside_and_misses_the_outside() {
+        let t = tri([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+        let r = Ray::new(Vec3::new(0.25, 0.25, 1.0), Vec3::new(0.0, 0.0, -1.0));
+        let h = t.intersect_watertight(&r, Real::INFINITY).unwrap();
+        assert_eq!(h.t, 1.0);
+        assert!((h.u - 0.25).abs() < 1e-6 && (h.v - 0.25).abs() < 1e-6);
+        // Both sides: the back face is hit too.
+        let r = Ray::new(Vec3::new(0.25, 0.25, -1.0), Vec3::new(0.0, 0.0, 1.0));
+        assert_eq!(t.intersect_watertight(&r, Real::INFINITY).unwrap().t, 1.0);
+        let r = Ray::new(Vec3::new(0.75, 0.75, 1.0), Vec3::new(0.0, 0.0, -1.0));
+        assert!(t.intersect_watertight(&r, Real::INFINITY).is_none());
+        // Behind the origin and beyond t_max.
+        let r = Ray::new(Vec3::new(0.25, 0.25, 1.0), Vec3::new(0.0, 0.0, 1.0));
+        assert!(t.intersect_watertight(&r, Real::INFINITY).is_none());
+        let r = Ray::new(Vec3::new(0.25, 0.25, 1.0), Vec3::new(0.0, 0.0, -1.0));
+        assert!(t.intersect_watertight(&r, 0.5).is_none());
+    }
+
+    #[test]
+    fn degenerate_triangles_never_hit_and_never_nan() {
+        let cases = [
+            tri([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
+            tri([0.0, 0.0, 0.0], [1.0, 1.0, 0.0], [2.0, 2.0, 0.0]),
+            tri([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+        ];
+        let dirs = [
+            Vec3::new(0.0, 0.0, -1.0),
+            Vec3::new(1.0, 1.0, -1.0),
+            Vec3::X,
+            Vec3::new(1.0, 1.0, 0.0),
+        ];
+        for t in cases {
+            for d in dirs {
+                for o in [
+                    Vec3::new(0.5, 0.5, 1.0),
+                    Vec3::new(-1.0, -1.0, 0.0),
+                    Vec3::new(0.0, 0.0, 1.0),
+                ] {
+                    let r = Ray::new(o, d);
+                    assert!(
+                        t.intersect_watertight(&r, Real::INFINITY).is_none(),
+                        "{t:?} {o} {d}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// A fan of triangles around a shared vertex; rays aimed at the vertex, along the shared
+    /// edges and at random points must hit exactly one triangle of the fan.
+    fn fan(center: Vec3, n: usize, radius: f32, z_wobble: f32) -> Vec<Triangle> {
+        let rim: Vec<Vec3> = (0..n)
+            .map(|i| {
+                let a = i as f32 / n as f32 * std::f32::consts::TAU;
+                center
+                    + Vec3::new(
+                        a.cos() * radius,
+                        a.sin() * radius,
+                        (i as f32 * 1.7).sin() * z_wobble,
+                    )
+            })
+            .collect();
+        (0..n)
+            .map(|i| Triangle::new(center, rim[i], rim[(i + 1) % n]))
+            .collect()
+    }
+
+    fn count_hits(tris: &[Triangle], r: &Ray) -> usize {
+        tris.iter()
+            .filter(|t| t.intersect_watertight(r, Real::INFINITY).is_some())
+            .count()
+    }
+
+    #[test]
+    fn watertight_through_shared_vertex_and_edges() {
+        let center = Vec3::new(0.3, -0.2, 0.1);
+        let tris = fan(center, 7, 1.0, 0.3);
+        let mut rng = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut checked = 0;
+        for _ in 0..2000 {
+            let o = Vec3::new(next() * 4.0 - 2.0, next() * 4.0 - 2.0, 3.0 + next() * 3.0);
+            // Through the shared vertex.
+            let r = Ray::new(o, center - o);
+            assert_eq!(count_hits(&tris, &r), 1, "vertex ray from {o}");
+            // Through a point on a shared edge.
+            let e = (next() * 7.0) as usize % 7;
+            let s = 0.05 + next() * 0.9;
+            let p = center + (tris[e].v[1] - center) * s;
+            let r = Ray::new(o, p - o);
+            assert_eq!(count_hits(&tris, &r), 1, "edge ray from {o} to {p}");
+            checked += 2;
+        }
+        assert_eq!(checked, 4000);
+    }
+
+    proptest! {
+        #[test]
+        fn watertight_two_triangles_of_a_quad(x in 0.001f32..0.999, o in prop::array::uniform3(-3.0f32..3.0)) {
+            // Two triangles sharing the diagonal of a unit quad in z=0; every ray through a point
+            // on the diagonal hits exactly one of them.
+            let a = tri([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]);
+            let b = tri([0.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]);
+            let origin = Vec3::new(o[0], o[1], o[2] + 4.0);
+            let p = Vec3::new(x, x, 0.0);
+            let r = Ray::new(origin, p - origin);
+            prop_assert_eq!(count_hits(&[a, b], &r), 1);
+        }
+
+        #[test]
+        fn hit_point_lies_on_the_triangle(
+            v in prop::array::uniform3(prop::array::uniform3(-10.0f32..10.0)),
+            o in prop::array::uniform3(-20.0f32..20.0),
+            d in prop::array::uniform3(-1.0f32..1.0),
+        ) {
+            let t = Triangle::new(v[0].into(), v[1].into(), v[2].into());
+            let d = Vec3::from(d);
+            prop_assume!(d.length() > 1e-3);
+            let r = Ray::new(o.into(), d);
+            if let Some(h) = t.intersect_watertight(&r, Real::INFINITY) {
+                prop_assert!(h.t.is_finite() && h.t > 0.0);
+                prop_assert!(h.u >= 0.0 && h.v >= 0.0 && h.u + h.v <= 1.0 + 1e-5);
+                let p = t.v[0] * (1.0 - h.u - h.v) + t.v[1] * h.u + t.v[2] * h.v;
+                let q = r.at(h.t);
+                let scale = 1.0 + Vec3::from(o).abs().max_element() + 10.0;
+                prop_assert!((p - q).length() <= 1e-3 * scale, "{} vs {}", p, q);
+            }
+        }
+
+        #[test]
+        fn clipped_bounds_cover_the_clipped_triangle(
+            v in prop::array::uniform3(prop::array::uniform3(-10.0f32..10.0)),
+            lo in prop::array::uniform3(-8.0f32..4.0),
+            size in prop::array::uniform3(0.0f32..6.0),
+            s in 0.0f32..1.0, r in 0.0f32..1.0,
+        ) {
+            let t = Triangle::new(v[0].into(), v[1].into(), v[2].into());
+            let lo = Vec3::from(lo);
+            let cell = Aabb::new(lo, lo + Vec3::from(size));
+            let clipped = t.clip_to(&cell);
+            prop_assert!(clipped.is_empty() || (cell.contains(clipped.min) && cell.contains(clipped.max)));
+            // A random point of the triangle that lies inside the cell lies inside the clipped box.
+            let (a, b) = if s + r > 1.0 { (1.0 - s, 1.0 - r) } else { (s, r) };
+            let p = t.v[0] * (1.0 - a - b) + t.v[1] * a + t.v[2] * b;
+            if cell.contains(p) {
+                prop_assert!(clipped.contains(p), "{} outside {:?}", p, clipped);
+            }
+        }
+    }
+
+    #[test]
+    fn clipping_a_triangle_to_half_its_box() {
+        let t = tri([0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]);
+        let cell = Aabb::new(Vec3::new(1.0, -1.0, -1.0), Vec3::new(3.0, 3.0, 1.0));
+        let c = t.clip_to(&cell);
+        assert!((c.min.x - 1.0).abs() < 1e-6 && (c.max.x - 2.0).abs() < 1e-6);
+        assert!(c.min.y <= 0.0 && (c.max.y - 1.0).abs() < 1e-5, "{c:?}");
+        // A cell the triangle's box overlaps but the triangle misses.
+        let cell = Aabb::new(Vec3::new(1.5, 1.5, -1.0), Vec3::new(3.0, 3.0, 1.0));
+        assert!(t.clip_to(&cell).is_empty());
+    }
+}
