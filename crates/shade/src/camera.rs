@@ -1,0 +1,244 @@
+//! The pinhole camera, with the peers' conventions for pixel rays.
+
+use geometry::{Aabb, Ray, Real, Vec3};
+
+/// Why a camera cannot be set up.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CameraError {
+    #[error("camera 'from' and 'at' coincide or are not finite (from {from:?}, at {at:?})")]
+    NoViewDirection { from: Vec3, at: Vec3 },
+    #[error("camera field of view {0} degrees is not in (0, 180)")]
+    FieldOfView(Real),
+    #[error("image size {width}x{height}: both must be positive")]
+    ImageSize { width: u32, height: u32 },
+}
+
+/// The field of view used when a scene has no camera (degrees, vertical).
+pub const FRAMING_FOV_Y_DEG: Real = 45.0;
+
+/// A pinhole camera for a `width x height` image, one ray through each pixel centre.
+///
+/// Conventions of the peers (`embree_whitted.c`): `fwd = normalize(at - from)`,
+/// `right = normalize(fwd x up)`, `up' = right x fwd`, `th = tan(fov_y / 2)`; pixel `(x, y)`
+/// (row 0 at the top) looks along
+/// `normalize(fwd + u right + v up')` with `u = (2 (x + 0.5) / W - 1) th W/H` and
+/// `v = (1 - 2 (y + 0.5) / H) th`. The field of view is vertical and pixels are square.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    origin: Vec3,
+    fwd: Vec3,
+    right: Vec3,
+    up: Vec3,
+    /// `tan(fov_y / 2) * aspect` and `tan(fov_y / 2)`.
+    half_w: Real,
+    half_h: Real,
+    width: u32,
+    height: u32,
+}
+
+impl Camera {
+    /// A camera at `from` looking at `at`, `up` giving the vertical, `fov_y_deg` the full vertical
+    /// field of view.
+    ///
+    /// An `up` parallel to the view direction (or zero) is replaced by the world axis least
+    /// aligned with the view, so the camera is always defined.
+    pub fn look_at(
+        from: Vec3,
+        at: Vec3,
+        up: Vec3,
+        fov_y_deg: Real,
+        width: u32,
+        height: u32,
+    ) -> Result<Camera, CameraError> {
+        if width == 0 || height == 0 {
+            return Err(CameraError::ImageSize { width, height });
+        }
+        let d = at - from;
+        if !d.is_finite() || !from.is_finite() || d.length_squared() == 0.0 {
+            return Err(CameraError::NoViewDirection { from, at });
+        }
+        if fov_y_deg.is_nan() || fov_y_deg <= 0.0 || fov_y_deg >= 180.0 {
+            return Err(CameraError::FieldOfView(fov_y_deg));
+        }
+        let fwd = d.normalize();
+        let mut right = fwd.cross(up).normalize_or_zero();
+        if right == Vec3::ZERO || !right.is_finite() {
+            let a = fwd.abs();
+            let axis = if a.y <= a.x && a.y <= a.z {
+                Vec3::Y
+            } else if a.z <= a.x {
+                Vec3::Z
+            } else {
+                Vec3::X
+            };
+            right = fwd.cross(axis).normalize();
+        }
+        let up = right.cross(fwd);
+        let th = (0.5 * fov_y_deg.to_radians()).tan();
+        let aspect = width as Real / height as Real;
+        Ok(Camera {
+            origin: from,
+            fwd,
+            right,
+            up,
+            half_w: th * aspect,
+            half_h: th,
+            width,
+            height,
+        })
+    }
+
+    /// The camera of a scene file.
+    pub fn from_scene(c: &scene::Camera, width: u32, height: u32) -> Result<Camera, CameraError> {
+        Camera::look_at(c.from, c.at, c.up, c.fov_y_deg, width, height)
+    }
+
+    /// A camera for a scene without one: looking at the centre of `bounds` from the front
+    /// (+z) and above (+y, about 27 degrees up), y up, [`FRAMING_FOV_Y_DEG`], far enough that the bounding
+    /// sphere of `bounds` fits the narrower of the two fields of view. An empty box frames the
+    /// unit cube.
+    pub fn framing(bounds: &Aabb, width: u32, height: u32) -> Result<Camera, CameraError> {
+        if width == 0 || height == 0 {
+            return Err(CameraError::ImageSize { width, height });
+        }
+        let b = if bounds.is_empty() || !bounds.min.is_finite() || !bounds.max.is_finite() {
+            Aabb::new(Vec3::ZERO, Vec3::ONE)
+        } else {
+            *bounds
+        };
+        let center = (b.min + b.max) * 0.5;
+        let mut radius = 0.5 * b.extent().length();
+        if radius <= 0.0 {
+            radius = 1.0;
+        }
+        let th = (0.5 * FRAMING_FOV_Y_DEG.to_radians()).tan();
+        let aspect = width as Real / height as Real;
+        let half = th.min(th * aspect).atan();
+        let dist = radius / half.sin();
+        let dir = Vec3::new(0.0, 0.5, 1.0).normalize();
+        Camera::look_at(
+            center + dir * dist,
+            center,
+            Vec3::Y,
+            FRAMING_FOV_Y_DEG,
+            width,
+            height,
+        )
+    }
+
+    /// The scene's camera, or [`Camera::framing`] of `bounds` when it has none.
+    pub fn for_scene(
+        camera: Option<&scene::Camera>,
+        bounds: &Aabb,
+        width: u32,
+        height: u32,
+    ) -> Result<Camera, CameraError> {
+        match camera {
+            Some(c) => Camera::from_scene(c, width, height),
+            None => Camera::framing(bounds, width, height),
+        }
+    }
+
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    pub fn origin(&self) -> Vec3 {
+        self.origin
+    }
+
+    /// The unit view direction.
+    pub fn forward(&self) -> Vec3 {
+        self.fwd
+    }
+
+    /// The primary ray through the centre of pixel `(x, y)`, row 0 at the top; its direction
+    /// is a unit vector.
+    #[inline]
+    pub fn ray(&self, x: u32, y: u32) -> Ray {
+        let u = (2.0 * (x as Real + 0.5) / self.width as Real - 1.0) * self.half_w;
+        let v = (1.0 - 2.0 * (y as Real + 0.5) / self.height as Real) * self.half_h;
+        let d = (self.fwd + self.right * u + self.up * v).normalize();
+        Ray::new(self.origin, d)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: Vec3, b: Vec3) -> bool {
+        (a - b).length() < 1e-5
+    }
+
+    #[test]
+    fn pixel_rays_follow_the_peer_convention() {
+        // Looking down -z with y up, 90 degrees: th = 1. 4x2 image: aspect 2.
+        let c = Camera::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, 90.0, 4, 2).unwrap();
+        // right = fwd x up = (-z) x y = +x; up' = right x fwd = x x (-z) = +y.
+        // Pixel (0, 0): u = (2 * 0.5 / 4 - 1) * 2 = -1.5, v = (1 - 2 * 0.5 / 2) = 0.5.
+        let want = Vec3::new(-1.5, 0.5, -1.0).normalize();
+        assert!(close(c.ray(0, 0).dir, want), "{:?}", c.ray(0, 0).dir);
+        // Pixel (3, 1): u = (2 * 3.5 / 4 - 1) * 2 = 1.5, v = 1 - 2 * 1.5 / 2 = -0.5.
+        let want = Vec3::new(1.5, -0.5, -1.0).normalize();
+        assert!(close(c.ray(3, 1).dir, want));
+        assert_eq!(c.ray(3, 1).origin, Vec3::ZERO);
+        assert!((c.ray(2, 1).dir.length() - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn centre_of_an_odd_image_looks_forward() {
+        let from = Vec3::new(1.0, 2.0, 3.0);
+        let at = Vec3::new(-4.0, 0.5, 7.0);
+        let c = Camera::look_at(from, at, Vec3::Z, 30.0, 33, 17).unwrap();
+        assert!(close(c.ray(16, 8).dir, (at - from).normalize()));
+        // Row 0 is the top: its ray leans toward the given up vector.
+        assert!(c.ray(16, 0).dir.z > c.ray(16, 16).dir.z);
+    }
+
+    #[test]
+    fn bad_cameras_are_errors_and_parallel_up_is_repaired() {
+        assert!(matches!(
+            Camera::look_at(Vec3::ONE, Vec3::ONE, Vec3::Y, 45.0, 8, 8),
+            Err(CameraError::NoViewDirection { .. })
+        ));
+        assert!(matches!(
+            Camera::look_at(Vec3::ZERO, Vec3::Z, Vec3::Y, 180.0, 8, 8),
+            Err(CameraError::FieldOfView(_))
+        ));
+        assert!(Camera::look_at(Vec3::ZERO, Vec3::Z, Vec3::Y, Real::NAN, 8, 8).is_err());
+        assert!(Camera::look_at(Vec3::ZERO, Vec3::Z, Vec3::Y, 45.0, 0, 8).is_err());
+        let c = Camera::look_at(Vec3::ZERO, Vec3::Y * 3.0, Vec3::Y, 45.0, 8, 8).unwrap();
+        for (x, y) in [(0, 0), (7, 7), (3, 4)] {
+            assert!(c.ray(x, y).dir.is_finite());
+        }
+    }
+
+    #[test]
+    fn framing_sees_the_whole_box() {
+        let b = Aabb::new(Vec3::new(-3.0, 0.0, -1.0), Vec3::new(5.0, 2.0, 1.0));
+        for (w, h) in [(64, 64), (128, 32), (32, 128)] {
+            let c = Camera::framing(&b, w, h).unwrap();
+            let center = Vec3::new(1.0, 1.0, 0.0);
+            assert!(close(c.forward(), (center - c.origin()).normalize()));
+            // Every corner of the box projects inside the image.
+            for i in 0..8 {
+                let p = Vec3::new(
+                    if i & 1 == 0 { b.min.x } else { b.max.x },
+                    if i & 2 == 0 { b.min.y } else { b.max.y },
+                    if i & 4 == 0 { b.min.z } else { b.max.z },
+                );
+                let d = p - c.origin();
+                let z = d.dot(c.fwd);
+                assert!(z > 0.0);
+                assert!((d.dot(c.right) / z).abs() <= c.half_w, "{w}x{h} corner {i}");
+                assert!((d.dot(c.up) / z).abs() <= c.half_h, "{w}x{h} corner {i}");
+            }
+        }
+        assert!(Camera::framing(&Aabb::EMPTY, 8, 8).is_ok());
+    }
+}

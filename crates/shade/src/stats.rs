@@ -1,0 +1,86 @@
+//! What a render counts: rays and hits by kind, and the accelerator's work.
+
+use accel::{Counter, NoCount, RayCounts};
+use std::ops::AddAssign;
+
+/// One number per kind of ray.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ByKind {
+    /// Camera rays, one per pixel.
+    pub primary: u64,
+    /// Any-hit rays toward point lights.
+    pub shadow: u64,
+    /// Mirror rays.
+    pub reflection: u64,
+}
+
+impl ByKind {
+    pub fn total(&self) -> u64 {
+        self.primary + self.shadow + self.reflection
+    }
+}
+
+impl AddAssign for ByKind {
+    fn add_assign(&mut self, o: ByKind) {
+        self.primary += o.primary;
+        self.shadow += o.shadow;
+        self.reflection += o.reflection;
+    }
+}
+
+/// Totals of a render (or of one tile of it).
+///
+/// A shadow ray's "hit" means it was occluded. `work` holds the accelerator's traversal steps
+/// and intersection tests when [`crate::Settings::count_work`] is set, and zeros otherwise.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    pub rays: ByKind,
+    pub hits: ByKind,
+    pub work: RayCounts,
+}
+
+impl AddAssign for RenderStats {
+    fn add_assign(&mut self, o: RenderStats) {
+        self.rays += o.rays;
+        self.hits += o.hits;
+        self.work += o.work;
+    }
+}
+
+/// An accelerator counter whose totals can be read back: [`RayCounts`], or [`NoCount`] (zeros),
+/// so that the uncounted render path is compiled without any counting.
+pub trait WorkCounter: Counter + Default {
+    fn counts(&self) -> RayCounts;
+}
+
+impl WorkCounter for NoCount {
+    #[inline]
+    fn counts(&self) -> RayCounts {
+        RayCounts::default()
+    }
+}
+
+impl WorkCounter for RayCounts {
+    #[inline]
+    fn counts(&self) -> RayCounts {
+        *self
+    }
+}
+
+/// The running tally of one thread: ray and hit counts plus the accelerator counter `C`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Tally<C> {
+    pub rays: ByKind,
+    pub hits: ByKind,
+    pub counter: C,
+}
+
+impl<C: WorkCounter> Tally<C> {
+    pub fn stats(&self) -> RenderStats {
+        RenderStats {
+            rays: self.rays,
+            hits: self.hits,
+            work: self.counter.counts(),
+        }
+    }
+}

@@ -1,0 +1,116 @@
+//! The Whitted integrator: hard shadows from point lights, Lambert plus Phong, mirror
+//! reflection, following the peers' shading (`embree_whitted.c`, `nff2pov.py`) term for term.
+
+use crate::stats::Tally;
+use crate::{Settings, World};
+use accel::{Accel, Counter};
+use geometry::{offset_ray_origin, Ray, Real, Vec3};
+
+/// Shadow rays stop this fraction short of the light, as the peers do, so that a light lying
+/// on a surface is not shadowed by that surface.
+const SHADOW_SHORTEN: Real = 1e-5;
+
+/// Traces rays through a [`World`] with an accelerator built over it.
+#[derive(Clone, Copy, Debug)]
+pub struct Whitted<'a> {
+    world: &'a World,
+    accel: &'a Accel,
+    max_depth: u32,
+    ambient: Real,
+}
+
+impl<'a> Whitted<'a> {
+    /// `accel` must have been built over `world`.
+    pub fn new(world: &'a World, accel: &'a Accel, settings: &Settings) -> Self {
+        Whitted {
+            world,
+            accel,
+            max_depth: settings.max_depth,
+            ambient: settings.ambient,
+        }
+    }
+
+    /// The radiance (linear RGB, unclamped) arriving along the primary ray `ray`, whose
+    /// direction must be a unit vector.
+    ///
+    /// At the nearest hit, per light whose direction makes `n·L > 0` with the shading normal
+    /// `n`, one shadow ray goes from the offset hit point toward the light, up to (just short
+    /// of) its distance; an unoccluded light `I` adds `I (Kd C (n·L) + Ks max(0, R·L)^shine)`,
+    /// `R` the view direction reflected about `n` (the specular highlight is white: the light's
+    /// colour, not the material's). Then `ambient Kd C`, and, when `Ks > 0` and fewer than
+    /// `max_depth` bounces were taken, `Ks` times the radiance along `R`. A miss is the
+    /// background colour.
+    #[inline]
+    pub fn trace<C: Counter>(&self, ray: &Ray, tally: &mut Tally<C>) -> Vec3 {
+        self.radiance(ray, 0, tally)
+    }
+
+    fn radiance<C: Counter>(&self, ray: &Ray, depth: u32, tally: &mut Tally<C>) -> Vec3 {
+        let w = self.world;
+        let hit = self
+            .accel
+            .nearest_counted(w, ray, Real::INFINITY, &mut tally.counter);
+        if depth == 0 {
+            tally.rays.primary += 1;
+        } else {
+            tally.rays.reflection += 1;
+        }
+        let Some(hit) = hit else {
+            return w.background();
+        };
+        if depth == 0 {
+            tally.hits.primary += 1;
+        } else {
+            tally.hits.reflection += 1;
+        }
+
+        let s = w.surface(ray, &hit);
+        let m = &w.materials()[s.material];
+        let n = s.shading_normal;
+        let origin = offset_ray_origin(s.position, s.geometric_normal);
+        let refl = ray.dir - n * (2.0 * ray.dir.dot(n));
+
+        let mut color = Vec3::ZERO;
+        for light in w.lights() {
+            let to_light = light.position - origin;
+            let dist = to_light.length();
+            let l = to_light / dist;
+            let ndl = n.dot(l);
+            // NaN (a light at the origin itself) is skipped too.
+            if ndl.is_nan() || ndl <= 0.0 {
+                continue;
+            }
+            tally.rays.shadow += 1;
+            let shadow = Ray::new(origin, l);
+            if self.accel.occluded_counted(
+                w,
+                &shadow,
+                dist * (1.0 - SHADOW_SHORTEN),
+                &mut tally.counter,
+            ) {
+                tally.hits.shadow += 1;
+                continue;
+            }
+            let diffuse = m.color * (m.kd * ndl);
+            let mut spec = 0.0;
+            if m.ks > 0.0 {
+                let rl = refl.dot(l);
+                if rl > 0.0 {
+                    spec = m.ks * rl.powf(m.shine);
+                }
+            }
+            color += light.intensity * (diffuse + Vec3::splat(spec));
+        }
+        if self.ambient != 0.0 {
+            color += m.color * (self.ambient * m.kd);
+        }
+        if m.ks > 0.0 && depth < self.max_depth {
+            let dir = refl.normalize_or_zero();
+            if dir != Vec3::ZERO {
+                let r = Ray::new(origin, dir);
+                color += self.radiance(&r, depth + 1, tally) * m.ks;
+            }
+        }
+        color
+    }
+}

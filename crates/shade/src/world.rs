@@ -1,0 +1,644 @@
+//! The [`World`]: a scene's primitives flattened for tracing, with compact shading data.
+
+use accel::PrimitiveSet;
+use geometry::{Aabb, Hit, Primitive, Ray, Real, Sphere, Triangle, Vec3};
+use scene::{Material, Scene};
+
+/// Why a [`Scene`] cannot become a [`World`]. Each variant names the offending element.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum WorldError {
+    #[error("mesh {mesh}: material {index} does not exist (the scene has {count} materials)")]
+    MeshMaterial {
+        mesh: usize,
+        index: u32,
+        count: usize,
+    },
+    #[error("sphere {sphere}: material {index} does not exist (the scene has {count} materials)")]
+    SphereMaterial {
+        sphere: usize,
+        index: u32,
+        count: usize,
+    },
+    #[error(
+        "mesh {mesh}, triangle {triangle}: vertex {index} does not exist (the mesh has {count} vertices)"
+    )]
+    VertexIndex {
+        mesh: usize,
+        triangle: usize,
+        index: u32,
+        count: usize,
+    },
+    #[error("mesh {mesh}: {normals} normals for {positions} vertices")]
+    NormalCount {
+        mesh: usize,
+        normals: usize,
+        positions: usize,
+    },
+    #[error("{count} primitives are more than the {max} a world can index")]
+    TooManyPrimitives { count: usize, max: usize },
+}
+
+/// A point light ready for shading: its position and its intensity, the scale of
+/// [`light_intensity`] already applied.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight {
+    pub position: Vec3,
+    pub intensity: Vec3,
+}
+
+/// The intensity of light `color` in a scene of `light_count` lights, as the peers compute it:
+/// the light's colour (white when the file gives none) times `1/sqrt(light_count)`.
+///
+/// This is the SPD convention for renderers other than NFF's own. Note that the peers
+/// (`embree_whitted.c`, `nff2pov.py`) apply the `1/sqrt(n)` scale to coloured lights as well,
+/// and so does sahara, so that images compare pixel for pixel.
+pub fn light_intensity(color: Option<Vec3>, light_count: usize) -> Vec3 {
+    let scale = if light_count == 0 {
+        1.0
+    } else {
+        1.0 / (light_count as Real).sqrt()
+    };
+    color.unwrap_or(Vec3::ONE) * scale
+}
+
+/// Per-primitive material indices, two bytes each while the scene has at most 65 536 materials.
+#[derive(Clone, Debug)]
+enum MaterialIds {
+    Narrow(Vec<u16>),
+    Wide(Vec<u32>),
+}
+
+impl MaterialIds {
+    #[inline]
+    fn get(&self, prim: usize) -> usize {
+        match self {
+            MaterialIds::Narrow(v) => v[prim] as usize,
+            MaterialIds::Wide(v) => v[prim] as usize,
+        }
+    }
+
+    fn bytes_per_primitive(&self) -> usize {
+        match self {
+            MaterialIds::Narrow(_) => 2,
+            MaterialIds::Wide(_) => 4,
+        }
+    }
+}
+
+/// A run of consecutive smooth triangles `first..end` whose vertex normals start at
+/// `normals` in [`World::smooth_normals`]. Runs are sorted, disjoint, and merged when adjacent,
+/// so a scene of flat triangles stores none and a scene of smooth meshes stores one per run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct SmoothRun {
+    first: u32,
+    end: u32,
+    normals: u32,
+}
+
+/// What shading needs to know about the surface at a hit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The hit point `ray.at(t)`.
+    pub position: Vec3,
+    /// The unit geometric normal, facing the incoming ray (two-sided shading).
+    pub geometric_normal: Vec3,
+    /// The unit shading normal: the interpolated vertex normal of a smooth triangle, else the
+    /// geometric normal; always on the geometric normal's side.
+    pub shading_normal: Vec3,
+    /// Index into [`World::materials`].
+    pub material: usize,
+}
+
+/// A scene's primitives flattened for tracing: triangles take indices `0..T`, spheres
+/// `T..T+S`, and the world is the [`PrimitiveSet`] the accelerators are built over.
+///
+/// Per primitive it keeps a material index (2 bytes, 4 beyond 65 536 materials); smooth
+/// triangles keep their three vertex normals in a side table addressed by sorted runs, so flat
+/// triangles and spheres carry no normal data. Degenerate triangles are kept (they are never
+/// hit), so primitive indices match the scene's order exactly.
+#[derive(Clone, Debug)]
+pub struct World {
+    triangles: Vec<Triangle>,
+    spheres: Vec<Sphere>,
+    material_ids: MaterialIds,
+    smooth_runs: Vec<SmoothRun>,
+    smooth_normals: Vec<[Vec3; 3]>,
+    materials: Vec<Material>,
+    lights: Vec<PointLight>,
+    background: Vec3,
+    bounds: Aabb,
+}
+
+impl World {
+    /// Flattens `scene`: meshes in order into triangles, then spheres.
+    ///
+    /// A scene without materials gets [`Material::default`] as material 0. Material indices,
+    /// vertex indices and normal counts are checked; a bad one is an error, never a panic.
+    pub fn new(scene: &Scene) -> Result<World, WorldError> {
+        let mut materials = scene.materials.clone();
+        if materials.is_empty() {
+            materials.push(Material::default());
+        }
+        let tri_count = scene.triangle_count();
+        let count = tri_count + scene.spheres.len();
+        // Indices are u32 and accelerators may use u32::MAX as a marker.
+        let max = u32::MAX as usize - 1;
+        if count > max {
+            return Err(WorldError::TooManyPrimitives { count, max });
+        }
+
+        let mut triangles = Vec::with_capacity(tri_count);
+        let mut mats = Vec::with_capacity(count);
+        let mut smooth_runs: Vec<SmoothRun> = Vec::new();
+        let mut smooth_normals = Vec::new();
+        for (mi, mesh) in scene.meshes.iter().enumerate() {
+            if mesh.material as usize >= materials.len() {
+                return Err(WorldError::MeshMaterial {
+                    mesh: mi,
+                    index: mesh.material,
+                    count: materials.len(),
+                });
+            }
+            if let Some(n) = &mesh.normals {
+                if n.len() != mesh.positions.len() {
+                    return Err(WorldError::NormalCount {
+                        mesh: mi,
+                        normals: n.len(),
+                        positions: mesh.positions.len(),
+                    });
+                }
+            }
+            let first = triangles.len() as u32;
+            for (ti, tri) in mesh.triangles.iter().enumerate() {
+                let vertex = |k: usize| {
+                    mesh.positions
+                        .get(tri[k] as usize)
+                        .copied()
+                        .ok_or(WorldError::VertexIndex {
+                            mesh: mi,
+                            triangle: ti,
+                            index: tri[k],
+                            count: mesh.positions.len(),
+                        })
+                };
+                triangles.push(Triangle::new(vertex(0)?, vertex(1)?, vertex(2)?));
+                mats.push(mesh.material);
+                if let Some(n) = &mesh.normals {
+                    // Indices were checked against positions, which has the same length.
+                    smooth_normals.push([
+                        n[tri[0] as usize],
+                        n[tri[1] as usize],
+                        n[tri[2] as usize],
+                    ]);
+                }
+            }
+            let end = triangles.len() as u32;
+            if mesh.normals.is_some() && end > first {
+                match smooth_runs.last_mut() {
+                    Some(last) if last.end == first => last.end = end,
+                    _ => smooth_runs.push(SmoothRun {
+                        first,
+                        end,
+                        normals: (smooth_normals.len() - (end - first) as usize) as u32,
+                    }),
+                }
+            }
+        }
+
+        let mut spheres = Vec::with_capacity(scene.spheres.len());
+        for (si, s) in scene.spheres.iter().enumerate() {
+            if s.material as usize >= materials.len() {
+                return Err(WorldError::SphereMaterial {
+                    sphere: si,
+                    index: s.material,
+                    count: materials.len(),
+                });
+            }
+            spheres.push(Sphere::new(s.center, s.radius));
+            mats.push(s.material);
+        }
+
+        let material_ids = if materials.len() <= u16::MAX as usize + 1 {
+            MaterialIds::Narrow(mats.iter().map(|&m| m as u16).collect())
+        } else {
+            MaterialIds::Wide(mats)
+        };
+
+        let lights = scene
+            .lights
+            .iter()
+            .map(|l| PointLight {
+                position: l.position,
+                intensity: light_intensity(l.color, scene.lights.len()),
+            })
+            .collect();
+
+        let bounds = triangles
+            .iter()
+            .map(Primitive::bounds)
+            .chain(spheres.iter().map(Primitive::bounds))
+            .fold(Aabb::EMPTY, Aabb::union);
+
+        Ok(World {
+            triangles,
+            spheres,
+            material_ids,
+            smooth_runs,
+            smooth_normals,
+            materials,
+            lights,
+            background: scene.background,
+            bounds,
+        })
+    }
+
+    /// The triangles, indices `0..triangle_count()`.
+    pub fn triangles(&self) -> &[Triangle] {
+        &self.triangles
+    }
+
+    /// The spheres, indices `triangle_count()..len()`.
+    pub fn spheres(&self) -> &[Sphere] {
+        &self.spheres
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    pub fn sphere_count(&self) -> usize {
+        self.spheres.len()
+    }
+
+    /// The materials; a scene without any has [`Material::default`] as material 0.
+    pub fn materials(&self) -> &[Material] {
+        &self.materials
+    }
+
+    pub fn lights(&self) -> &[PointLight] {
+        &self.lights
+    }
+
+    /// The colour of rays that hit nothing.
+    pub fn background(&self) -> Vec3 {
+        self.background
+    }
+
+    /// Bounds of all primitives (empty for an empty world).
+    pub fn bounding_box(&self) -> Aabb {
+        self.bounds
+    }
+
+    /// Material index of primitive `prim`.
+    #[inline]
+    pub fn material_of(&self, prim: u32) -> usize {
+        self.material_ids.get(prim as usize)
+    }
+
+    /// The vertex normals of triangle `tri`, if it is smooth.
+    #[inline]
+    pub fn vertex_normals(&self, tri: u32) -> Option<&[Vec3; 3]> {
+        let i = self.smooth_runs.partition_point(|r| r.end <= tri);
+        let run = self.smooth_runs.get(i)?;
+        (run.first <= tri).then(|| &self.smooth_normals[(run.normals + (tri - run.first)) as usize])
+    }
+
+    /// Number of triangles with vertex normals.
+    pub fn smooth_triangle_count(&self) -> usize {
+        self.smooth_normals.len()
+    }
+
+    /// Bytes of shading data (materials and normals) the world keeps beyond the primitives.
+    pub fn shading_bytes(&self) -> usize {
+        self.len() * self.material_ids.bytes_per_primitive()
+            + self.smooth_runs.len() * std::mem::size_of::<SmoothRun>()
+            + self.smooth_normals.len() * std::mem::size_of::<[Vec3; 3]>()
+    }
+
+    /// The surface frame of `hit`, the nearest hit of `ray`.
+    ///
+    /// The geometric normal is turned toward the ray's origin (two-sided shading); the shading
+    /// normal of a smooth triangle is the normalised barycentric blend of its vertex normals,
+    /// flipped to the geometric normal's side (a blend that vanishes falls back to the
+    /// geometric normal).
+    #[inline]
+    pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
+        let position = ray.at(hit.t);
+        let t_count = self.triangles.len() as u32;
+        let (mut ng, n) = if hit.prim < t_count {
+            let tri = &self.triangles[hit.prim as usize];
+            let ng = tri.normal().normalize_or_zero();
+            let n = match self.vertex_normals(hit.prim) {
+                Some(vn) => {
+                    let w0 = 1.0 - hit.u - hit.v;
+                    (vn[0] * w0 + vn[1] * hit.u + vn[2] * hit.v).normalize_or(ng)
+                }
+                None => ng,
+            };
+            (ng, n)
+        } else {
+            let s = &self.spheres[(hit.prim - t_count) as usize];
+            let ng = (position - s.center).normalize_or_zero();
+            (ng, ng)
+        };
+        if ng.dot(ray.dir) > 0.0 {
+            ng = -ng;
+        }
+        let n = if n.dot(ng) < 0.0 { -n } else { n };
+        SurfacePoint {
+            position,
+            geometric_normal: ng,
+            shading_normal: n,
+            material: self.material_of(hit.prim),
+        }
+    }
+}
+
+impl PrimitiveSet for World {
+    #[inline]
+    fn len(&self) -> usize {
+        self.triangles.len() + self.spheres.len()
+    }
+
+    #[inline]
+    fn bounds(&self, i: u32) -> Aabb {
+        let t = self.triangles.len();
+        match self.triangles.get(i as usize) {
+            Some(tri) => tri.bounds(),
+            None => self.spheres[i as usize - t].bounds(),
+        }
+    }
+
+    #[inline]
+    fn clipped_bounds(&self, i: u32, cell: &Aabb) -> Aabb {
+        let t = self.triangles.len();
+        match self.triangles.get(i as usize) {
+            Some(tri) => tri.clipped_bounds(cell),
+            None => self.spheres[i as usize - t].clipped_bounds(cell),
+        }
+    }
+
+    #[inline]
+    fn intersect(&self, i: u32, ray: &Ray, t_max: Real) -> Option<Hit> {
+        let t = self.triangles.len();
+        let h = match self.triangles.get(i as usize) {
+            Some(tri) => tri.intersect(ray, t_max),
+            None => self.spheres[i as usize - t].intersect(ray, t_max),
+        };
+        h.map(|h| Hit::new(i, h))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use scene::{Mesh, SphereDesc};
+
+    fn quad(z: f32, material: u32, normals: bool) -> Mesh {
+        Mesh {
+            positions: vec![
+                Vec3::new(-1.0, -1.0, z),
+                Vec3::new(1.0, -1.0, z),
+                Vec3::new(1.0, 1.0, z),
+                Vec3::new(-1.0, 1.0, z),
+            ],
+            normals: normals.then(|| vec![Vec3::Z; 4]),
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+            material,
+        }
+    }
+
+    fn two_materials() -> Vec<Material> {
+        vec![
+            Material::default(),
+            Material {
+                color: Vec3::X,
+                ..Material::default()
+            },
+        ]
+    }
+
+    #[test]
+    fn triangles_come_first_then_spheres() {
+        let scene = Scene {
+            materials: two_materials(),
+            meshes: vec![quad(0.0, 1, false)],
+            spheres: vec![SphereDesc {
+                center: Vec3::new(0.0, 0.0, 5.0),
+                radius: 1.0,
+                material: 0,
+            }],
+            ..Scene::default()
+        };
+        let w = World::new(&scene).unwrap();
+        assert_eq!(w.len(), 3);
+        assert_eq!((w.triangle_count(), w.sphere_count()), (2, 1));
+        assert_eq!(
+            (w.material_of(0), w.material_of(1), w.material_of(2)),
+            (1, 1, 0)
+        );
+        // Index 2 is the sphere: a ray along +z from z=10 backwards hits it at z=6.
+        let r = Ray::new(Vec3::new(0.0, 0.0, 10.0), -Vec3::Z);
+        assert_eq!(w.intersect(2, &r, Real::INFINITY).unwrap().t, 4.0);
+        assert_eq!(w.intersect(2, &r, Real::INFINITY).unwrap().prim, 2);
+        // (0.5, -0.5) lies in triangle 0 only.
+        let r = Ray::new(Vec3::new(0.5, -0.5, 10.0), -Vec3::Z);
+        assert_eq!(w.intersect(0, &r, Real::INFINITY).map(|h| h.prim), Some(0));
+        assert!(w.intersect(1, &r, Real::INFINITY).is_none());
+        assert_eq!(
+            PrimitiveSet::bounds(&w, 2),
+            Aabb::new(
+                Vec3::new(-1.0, -1.0, 4.0),
+                Vec3::splat(1.0) + Vec3::new(0.0, 0.0, 5.0)
+            )
+        );
+        assert_eq!(
+            w.bounding_box(),
+            Aabb::new(Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 6.0))
+        );
+    }
+
+    #[test]
+    fn sphere_only_world_keeps_no_triangle_data() {
+        let scene = Scene {
+            spheres: vec![
+                SphereDesc {
+                    center: Vec3::ZERO,
+                    radius: 1.0,
+                    material: 0,
+                };
+                10
+            ],
+            ..Scene::default()
+        };
+        let w = World::new(&scene).unwrap();
+        assert_eq!(w.triangle_count(), 0);
+        assert_eq!(w.smooth_triangle_count(), 0);
+        // Two bytes of material index per sphere, nothing else.
+        assert_eq!(w.shading_bytes(), 20);
+        assert_eq!(w.materials().len(), 1, "default material supplied");
+    }
+
+    #[test]
+    fn vertex_normals_only_for_smooth_meshes_and_runs_merge() {
+        let scene = Scene {
+            materials: two_materials(),
+            meshes: vec![
+                quad(0.0, 0, true),
+                quad(1.0, 0, true),
+                quad(2.0, 0, false),
+                quad(3.0, 1, true),
+            ],
+            ..Scene::default()
+        };
+        let w = World::new(&scene).unwrap();
+        assert_eq!(w.smooth_triangle_count(), 6);
+        // Meshes 0 and 1 merged into one run, mesh 3 another.
+        assert_eq!(w.smooth_runs.len(), 2);
+        for t in 0..4 {
+            assert!(w.vertex_normals(t).is_some(), "triangle {t}");
+        }
+        assert!(w.vertex_normals(4).is_none());
+        assert!(w.vertex_normals(5).is_none());
+        assert!(w.vertex_normals(6).is_some());
+        assert!(w.vertex_normals(7).is_some());
+        assert!(w.vertex_normals(8).is_none(), "past the end");
+    }
+
+    #[test]
+    fn degenerate_triangles_are_kept_and_never_hit() {
+        let mesh = Mesh {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::X * 2.0, Vec3::Y],
+            normals: None,
+            triangles: vec![[0, 1, 2], [0, 1, 3]],
+            material: 0,
+        };
+        let w = World::new(&Scene {
+            meshes: vec![mesh],
+            ..Scene::default()
+        })
+        .unwrap();
+        assert_eq!(w.len(), 2);
+        let r = Ray::new(Vec3::new(0.5, 0.0, 1.0), -Vec3::Z);
+        assert!(w.intersect(0, &r, Real::INFINITY).is_none());
+        let r = Ray::new(Vec3::new(0.25, 0.25, 1.0), -Vec3::Z);
+        assert_eq!(w.intersect(1, &r, Real::INFINITY).map(|h| h.prim), Some(1));
+    }
+
+    #[test]
+    fn bad_indices_are_errors() {
+        let mut bad_vertex = quad(0.0, 0, false);
+        bad_vertex.triangles[1] = [0, 2, 9];
+        let e = World::new(&Scene {
+            meshes: vec![bad_vertex],
+            ..Scene::default()
+        })
+        .unwrap_err();
+        assert_eq!(
+            e,
+            WorldError::VertexIndex {
+                mesh: 0,
+                triangle: 1,
+                index: 9,
+                count: 4
+            }
+        );
+        let e = World::new(&Scene {
+            meshes: vec![quad(0.0, 2, false)],
+            materials: two_materials(),
+            ..Scene::default()
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("material 2"), "{e}");
+        let mut bad_normals = quad(0.0, 0, true);
+        bad_normals.normals.as_mut().unwrap().pop();
+        assert!(matches!(
+            World::new(&Scene {
+                meshes: vec![bad_normals],
+                ..Scene::default()
+            }),
+            Err(WorldError::NormalCount { .. })
+        ));
+    }
+
+    #[test]
+    fn wide_material_ids_beyond_u16() {
+        let n = 70_000usize;
+        let scene = Scene {
+            materials: vec![Material::default(); n],
+            spheres: vec![SphereDesc {
+                center: Vec3::ZERO,
+                radius: 1.0,
+                material: (n - 1) as u32,
+            }],
+            ..Scene::default()
+        };
+        let w = World::new(&scene).unwrap();
+        assert_eq!(w.material_of(0), n - 1);
+    }
+
+    #[test]
+    fn light_intensity_follows_the_peers() {
+        let w = light_intensity(None, 4);
+        assert_eq!(w, Vec3::splat(0.5));
+        assert_eq!(
+            light_intensity(Some(Vec3::new(1.0, 0.5, 0.0)), 1),
+            Vec3::new(1.0, 0.5, 0.0)
+        );
+        assert_eq!(
+            light_intensity(Some(Vec3::new(1.0, 0.5, 0.0)), 4),
+            Vec3::new(0.5, 0.25, 0.0)
+        );
+    }
+
+    #[test]
+    fn surface_faces_the_ray_and_interpolates_normals() {
+        let mut m = quad(0.0, 0, true);
+        // Normals tilted toward +x at vertices 1 and 2 (x = +1), toward -x at 0 and 3.
+        let a = Vec3::new(0.5, 0.0, 1.0).normalize();
+        let b = Vec3::new(-0.5, 0.0, 1.0).normalize();
+        m.normals = Some(vec![b, a, a, b]);
+        let w = World::new(&Scene {
+            meshes: vec![m],
+            ..Scene::default()
+        })
+        .unwrap();
+        // From above: faced normal +z; at x = 0 the blend is straight up.
+        let r = Ray::new(Vec3::new(0.0, -0.5, 1.0), -Vec3::Z);
+        let h = accel::BruteForce::new(&w)
+            .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
+            .unwrap();
+        let s = w.surface(&r, &h);
+        assert_eq!(s.geometric_normal, Vec3::Z);
+        assert!(
+            (s.shading_normal - Vec3::Z).length() < 1e-6,
+            "{:?}",
+            s.shading_normal
+        );
+        // At x = 0.5 the blend is 3/4 a + 1/4 b, normalised.
+        let r = Ray::new(Vec3::new(0.5, -0.5, 1.0), -Vec3::Z);
+        let h = accel::BruteForce::new(&w)
+            .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
+            .unwrap();
+        let s = w.surface(&r, &h);
+        let want = (a * 0.75 + b * 0.25).normalize();
+        assert!(
+            (s.shading_normal - want).length() < 1e-5,
+            "{:?} vs {want:?}",
+            s.shading_normal
+        );
+        // From below: both normals flip to -z's side.
+        let r = Ray::new(Vec3::new(0.5, -0.5, -1.0), Vec3::Z);
+        let h = accel::BruteForce::new(&w)
+            .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
+            .unwrap();
+        let s = w.surface(&r, &h);
+        assert_eq!(s.geometric_normal, -Vec3::Z);
+        assert!(
+            (s.shading_normal + want).length() < 1e-5,
+            "{:?}",
+            s.shading_normal
+        );
+        assert!((s.position - Vec3::new(0.5, -0.5, 0.0)).length() < 1e-6);
+    }
+}
