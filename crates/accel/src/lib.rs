@@ -8,25 +8,38 @@
 //! It must not know spheres or triangles by name, nor shading, scenes or files.
 
 mod brute;
+mod bsp;
 mod counter;
+mod kd;
 mod set;
+mod traverse;
+mod tree;
 
 pub use brute::BruteForce;
+pub use bsp::{BspParams, BspTree};
 pub use counter::{Counter, NoCount, RayCounts};
 pub use geometry::{Aabb, Hit, Ray, Real};
+pub use kd::{KdParams, KdTree, SahCost};
 pub use set::PrimitiveSet;
+pub use tree::{default_max_depth, Node, Tree, TreeStats, MAX_TREE_DEPTH};
 
 /// Which accelerator to build.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum AccelKind {
     /// Test every primitive: the oracle every tree is checked against.
     None,
+    /// Midpoint BSP tree (paper section 3.1).
+    Bsp,
+    /// SAH kd-tree (paper section 3.2).
+    Kd,
 }
 
 impl AccelKind {
     pub fn name(self) -> &'static str {
         match self {
             AccelKind::None => "none",
+            AccelKind::Bsp => "bsp",
+            AccelKind::Kd => "kd",
         }
     }
 }
@@ -36,29 +49,75 @@ impl std::str::FromStr for AccelKind {
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
             "none" => Ok(AccelKind::None),
-            other => Err(format!("unknown accelerator '{other}' (expected none)")),
+            "bsp" => Ok(AccelKind::Bsp),
+            "kd" => Ok(AccelKind::Kd),
+            other => Err(format!(
+                "unknown accelerator '{other}' (expected none, bsp or kd)"
+            )),
         }
     }
+}
+
+impl std::fmt::Display for AccelKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Build options of every accelerator.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AccelParams {
+    pub bsp: BspParams,
+    pub kd: KdParams,
 }
 
 /// An accelerator chosen at run time.
 #[derive(Debug)]
 pub enum Accel {
     None(BruteForce),
+    Bsp(BspTree),
+    Kd(KdTree),
 }
 
 impl Accel {
-    /// Builds the accelerator of `kind` over `prims`.
+    /// Builds the accelerator of `kind` over `prims` with default options.
     pub fn build<S: PrimitiveSet + ?Sized>(kind: AccelKind, prims: &S) -> Self {
+        Self::build_with(kind, prims, &AccelParams::default())
+    }
+
+    /// Builds the accelerator of `kind` over `prims`.
+    pub fn build_with<S: PrimitiveSet + ?Sized>(
+        kind: AccelKind,
+        prims: &S,
+        params: &AccelParams,
+    ) -> Self {
         match kind {
             AccelKind::None => Accel::None(BruteForce::new(prims)),
+            AccelKind::Bsp => Accel::Bsp(BspTree::build(prims, &params.bsp)),
+            AccelKind::Kd => Accel::Kd(KdTree::build(prims, &params.kd)),
         }
     }
 
     pub fn kind(&self) -> AccelKind {
         match self {
             Accel::None(_) => AccelKind::None,
+            Accel::Bsp(_) => AccelKind::Bsp,
+            Accel::Kd(_) => AccelKind::Kd,
         }
+    }
+
+    /// The tree behind a BSP or kd accelerator.
+    pub fn tree(&self) -> Option<&Tree> {
+        match self {
+            Accel::None(_) => None,
+            Accel::Bsp(t) => Some(t.tree()),
+            Accel::Kd(t) => Some(t.tree()),
+        }
+    }
+
+    /// Node and leaf figures of the tree (all zero for brute force).
+    pub fn stats(&self) -> TreeStats {
+        self.tree().map(Tree::stats).unwrap_or_default()
     }
 
     /// The nearest hit with `0 < t <= t_max`, ties broken by the lower primitive index.
@@ -89,6 +148,8 @@ impl Accel {
     ) -> Option<Hit> {
         match self {
             Accel::None(b) => b.nearest(prims, ray, t_max, c),
+            Accel::Bsp(t) => t.tree().nearest(prims, ray, t_max, c),
+            Accel::Kd(t) => t.tree().nearest(prims, ray, t_max, c),
         }
     }
 
@@ -103,6 +164,8 @@ impl Accel {
     ) -> bool {
         match self {
             Accel::None(b) => b.occluded(prims, ray, t_max, c),
+            Accel::Bsp(t) => t.tree().occluded(prims, ray, t_max, c),
+            Accel::Kd(t) => t.tree().occluded(prims, ray, t_max, c),
         }
     }
 }

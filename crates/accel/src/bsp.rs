@@ -1,0 +1,143 @@
+//! The midpoint BSP tree of the paper's section 3.1.
+//!
+//! Each node's cell is halved along its longest axis; a primitive whose bounds (clipped to the
+//! cell) reach across the plane goes to both halves; recursion stops at a minimum number of
+//! primitives or at a maximum depth.
+
+use crate::tree::{default_max_depth, set_bounds, split_cell, Node, Subtree, Tree, MAX_TREE_DEPTH};
+use crate::PrimitiveSet;
+use geometry::Aabb;
+
+/// Nodes with more primitives than this build their children in parallel.
+const PARALLEL_MIN_PRIMS: usize = 4096;
+
+/// Primitives of a node with their bounds clipped to the node's cell.
+type Items = Vec<(u32, Aabb)>;
+
+/// Options of the BSP build.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BspParams {
+    /// Depth limit; `None` takes [`default_max_depth`] of the primitive count.
+    pub max_depth: Option<u32>,
+    /// A node with at most this many primitives becomes a leaf.
+    pub min_prims: u32,
+}
+
+impl Default for BspParams {
+    fn default() -> Self {
+        BspParams {
+            max_depth: None,
+            min_prims: 2,
+        }
+    }
+}
+
+/// A midpoint BSP tree over a [`PrimitiveSet`] (paper section 3.1).
+#[derive(Clone, Debug)]
+pub struct BspTree {
+    tree: Tree,
+}
+
+impl BspTree {
+    /// Builds the tree; primitives with empty or NaN bounds are left out (they are never hit).
+    pub fn build<S: PrimitiveSet + ?Sized>(prims: &S, params: &BspParams) -> Self {
+        let items: Items = (0..prims.len() as u32)
+            .map(|i| (i, prims.bounds(i)))
+            .filter(|(_, b)| !b.is_empty())
+            .collect();
+        let bounds = set_bounds(prims);
+        let max_depth = params
+            .max_depth
+            .unwrap_or_else(|| default_max_depth(items.len()))
+            .min(MAX_TREE_DEPTH);
+        let builder = Builder {
+            prims,
+            max_depth,
+            min_prims: params.min_prims.max(1) as usize,
+        };
+        let mut out = Subtree::default();
+        builder.node(items, bounds, 0, &mut out);
+        let cost = crate::kd::KdParams::default();
+        BspTree {
+            tree: Tree::new(out, bounds, cost.c_t.into(), cost.c_i.into()),
+        }
+    }
+
+    pub fn tree(&self) -> &Tree {
+        &self.tree
+    }
+}
+
+struct Builder<'a, S: ?Sized> {
+    prims: &'a S,
+    max_depth: u32,
+    min_prims: usize,
+}
+
+impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
+    fn node(&self, items: Items, cell: Aabb, depth: u32, out: &mut Subtree) {
+        let k = cell.longest_axis();
+        let extent = cell.extent()[k];
+        if items.len() <= self.min_prims || depth >= self.max_depth || !(extent > 0.0) {
+            out.push_leaf(items.into_iter().map(|(i, _)| i));
+            return;
+        }
+        let split = cell.min[k] + 0.5 * extent;
+        let (left_cell, right_cell) = split_cell(&cell, k, split);
+        let (left, right) = self.distribute(items, k, split, &left_cell, &right_cell);
+        let at = out.nodes.len();
+        out.nodes.push(Node::leaf(0, 0));
+        if left.len() + right.len() > PARALLEL_MIN_PRIMS {
+            let (l, r) = rayon::join(
+                || self.subtree(left, left_cell, depth + 1),
+                || self.subtree(right, right_cell, depth + 1),
+            );
+            out.append(l);
+            let right_index = out.nodes.len() as u32;
+            out.append(r);
+            out.nodes[at] = Node::inner(k, split, right_index);
+        } else {
+            self.node(left, left_cell, depth + 1, out);
+            let right_index = out.nodes.len() as u32;
+            self.node(right, right_cell, depth + 1, out);
+            out.nodes[at] = Node::inner(k, split, right_index);
+        }
+    }
+
+    fn subtree(&self, items: Items, cell: Aabb, depth: u32) -> Subtree {
+        let mut out = Subtree::default();
+        self.node(items, cell, depth, &mut out);
+        out
+    }
+
+    /// Sends each primitive to the halves its clipped bounds reach into; straddlers are clipped
+    /// again against each half. A primitive lying in the plane goes to both.
+    fn distribute(
+        &self,
+        items: Items,
+        k: usize,
+        split: f32,
+        left_cell: &Aabb,
+        right_cell: &Aabb,
+    ) -> (Items, Items) {
+        let (mut left, mut right) = (Vec::new(), Vec::new());
+        for (i, b) in items {
+            let in_plane = b.min[k] == split && b.max[k] == split;
+            let goes_left = b.min[k] < split || in_plane;
+            let goes_right = b.max[k] > split || in_plane;
+            match (goes_left, goes_right) {
+                (true, false) => left.push((i, b)),
+                (false, true) => right.push((i, b)),
+                _ => {
+                    for (cell, side) in [(left_cell, &mut left), (right_cell, &mut right)] {
+                        let c = self.prims.clipped_bounds(i, cell);
+                        if !c.is_empty() {
+                            side.push((i, c));
+                        }
+                    }
+                }
+            }
+        }
+        (left, right)
+    }
+}

@@ -1,0 +1,343 @@
+//! Havran's TA_rec^B traversal, shared by the BSP and kd-trees, made exact against brute force.
+//!
+//! V. Havran, "Heuristic Ray Shooting Algorithms", PhD thesis, CTU Prague 2000, appendix C:
+//! the ray's entry and exit points of the current cell live on an explicit stack; at an inner
+//! node the split axis coordinates of the two points are compared with the split position
+//! (no division, no direction sign), and only when the segment crosses the plane is the
+//! crossing distance computed and a new point pushed. That keeps rays parallel to a plane safe.
+//!
+//! # Exactness against brute force
+//! The nearest hit must be the brute-force nearest hit, `(t, primitive)` for `(t, primitive)`.
+//! Three rules, each a small widening that only ever visits more cells:
+//! - **Coordinate tolerance `tau`.** Entry and exit coordinates carry rounding errors; a side of
+//!   a plane is skipped only when the whole segment is farther than `tau` from it. A segment that
+//!   lies within `tau` of the plane (rays in the split plane, nearly parallel rays) visits both
+//!   children over its whole interval: this is Havran's "Z" case made tolerant.
+//! - **Overlapping children.** At a crossing the near child ends a little after the computed
+//!   crossing distance and the far child begins a little before it (by the error bound of the
+//!   division and by `tau / |d_k|`), so a hit computed just across the plane is never in a gap.
+//! - **Keep the best, stop late.** A leaf's hit is only a candidate; every cell whose entry
+//!   distance is not beyond the candidate (plus a margin) is still visited, and candidates are
+//!   compared by `(t, primitive)`, so ties at a cell boundary go to the lower index as in brute
+//!   force.
+
+use crate::tree::{Tree, MAX_TREE_DEPTH};
+use crate::{Counter, PrimitiveSet};
+use geometry::{Aabb, Hit, Ray, Real, Vec3};
+
+/// Relative rounding tolerance of coordinates and distances (16 f32 ulps).
+const REL_TOL: Real = 1.0 / (1 << 20) as Real;
+
+/// A point of the ray: its distance and position.
+#[derive(Clone, Copy, Debug)]
+struct RayPoint {
+    t: Real,
+    p: Vec3,
+}
+
+/// A deferred cell: the node and the ray's entry and exit points of it.
+#[derive(Clone, Copy, Debug)]
+struct Frame {
+    node: u32,
+    entry: RayPoint,
+    exit: RayPoint,
+}
+
+const EMPTY_FRAME: Frame = Frame {
+    node: 0,
+    entry: RayPoint {
+        t: 0.0,
+        p: Vec3::ZERO,
+    },
+    exit: RayPoint {
+        t: 0.0,
+        p: Vec3::ZERO,
+    },
+};
+
+/// One frame per tree level suffices: each inner node on the way down defers at most one child.
+const STACK_SIZE: usize = MAX_TREE_DEPTH as usize + 2;
+
+/// Per-ray constants of the traversal.
+struct RayFrame<'a> {
+    ray: &'a Ray,
+    /// Absolute coordinate tolerance.
+    tau: Real,
+    /// `tau` in units of `t` along the ray's dominant axis.
+    tau_t: Real,
+}
+
+impl<'a> RayFrame<'a> {
+    fn new(tree: &Tree, ray: &'a Ray) -> Self {
+        let tau = REL_TOL * (ray.origin.abs().max_element() + tree.scale);
+        let tau_t = tau / ray.dir.abs().max_element();
+        RayFrame { ray, tau, tau_t }
+    }
+
+    #[inline(always)]
+    fn point(&self, t: Real) -> RayPoint {
+        RayPoint {
+            t,
+            p: self.ray.at(t),
+        }
+    }
+
+    /// The ray's interval in the tree's (padded) box, clipped to `[0, t_max]`.
+    fn root_interval(&self, tree: &Tree, t_max: Real) -> Option<(RayPoint, RayPoint)> {
+        if tree.nodes.is_empty() || tree.bounds.is_empty() {
+            return None;
+        }
+        let pad = Vec3::splat(self.tau);
+        let padded = Aabb::new(tree.bounds.min - pad, tree.bounds.max + pad);
+        let limit = t_max + self.margin(t_max);
+        let (t0, t1) = padded.intersect_ray(self.ray, 0.0, limit)?;
+        let entry = if t0 == 0.0 {
+            RayPoint {
+                t: 0.0,
+                p: self.ray.origin,
+            }
+        } else {
+            self.point(t0)
+        };
+        Some((entry, self.point(t1)))
+    }
+
+    /// How far beyond a candidate's distance a cell may begin and still hold a hit that the
+    /// candidate does not beat (rounding of the primitive's `t` and of the cell's entry).
+    #[inline(always)]
+    fn margin(&self, t: Real) -> Real {
+        REL_TOL * t.abs() + self.tau_t
+    }
+
+    /// Where to go at an inner node: the children to visit, and for a crossing the distances
+    /// at which the near child ends and the far child begins.
+    #[inline(always)]
+    fn classify(&self, axis: usize, split: Real, entry: &RayPoint, exit: &RayPoint) -> Step {
+        let (a, b) = (entry.p[axis], exit.p[axis]);
+        let tau = self.tau;
+        let left = a.min(b) <= split + tau;
+        let right = a.max(b) >= split - tau;
+        match (left, right) {
+            (true, false) => Step::Only(Side::Left),
+            (false, true) => Step::Only(Side::Right),
+            // Only NaN coordinates get here; such a ray meets nothing.
+            (false, false) => Step::Nothing,
+            (true, true) => {
+                if (a - split).abs() <= tau && (b - split).abs() <= tau {
+                    Step::Both
+                } else {
+                    let near = if a < b { Side::Left } else { Side::Right };
+                    let inv = self.ray.inv_dir[axis];
+                    let t = (split - self.ray.origin[axis]) * inv;
+                    let err = REL_TOL * t.abs() + self.tau * inv.abs();
+                    Step::Cross {
+                        near,
+                        near_exit: (t + err).min(exit.t),
+                        far_entry: (t - err).max(entry.t),
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Side {
+    Left,
+    Right,
+}
+
+enum Step {
+    Only(Side),
+    Both,
+    Cross {
+        near: Side,
+        near_exit: Real,
+        far_entry: Real,
+    },
+    Nothing,
+}
+
+/// What a leaf does with its primitives; `true` ends the traversal.
+trait LeafVisitor {
+    fn visit<S: PrimitiveSet + ?Sized, C: Counter>(
+        &mut self,
+        prims: &S,
+        ray: &Ray,
+        indices: &[u32],
+        c: &mut C,
+    ) -> bool;
+
+    /// Whether a cell entered at `t_entry` may still matter.
+    fn wants(&self, t_entry: Real, frame: &RayFrame) -> bool;
+}
+
+struct Nearest {
+    t_max: Real,
+    best: Option<Hit>,
+}
+
+impl LeafVisitor for Nearest {
+    #[inline(always)]
+    fn visit<S: PrimitiveSet + ?Sized, C: Counter>(
+        &mut self,
+        prims: &S,
+        ray: &Ray,
+        indices: &[u32],
+        c: &mut C,
+    ) -> bool {
+        for &i in indices {
+            c.intersection_test();
+            let t_limit = self.best.map_or(self.t_max, |b| b.t);
+            if let Some(h) = prims.intersect(i, ray, t_limit) {
+                if self.best.is_none_or(|b| h.is_before(&b)) {
+                    self.best = Some(h);
+                }
+            }
+        }
+        false
+    }
+
+    #[inline(always)]
+    fn wants(&self, t_entry: Real, frame: &RayFrame) -> bool {
+        match self.best {
+            None => true,
+            Some(b) => t_entry <= b.t + frame.margin(b.t),
+        }
+    }
+}
+
+struct AnyHit {
+    t_max: Real,
+    hit: bool,
+}
+
+impl LeafVisitor for AnyHit {
+    #[inline(always)]
+    fn visit<S: PrimitiveSet + ?Sized, C: Counter>(
+        &mut self,
+        prims: &S,
+        ray: &Ray,
+        indices: &[u32],
+        c: &mut C,
+    ) -> bool {
+        self.hit = indices.iter().any(|&i| {
+            c.intersection_test();
+            prims.intersect(i, ray, self.t_max).is_some()
+        });
+        self.hit
+    }
+
+    #[inline(always)]
+    fn wants(&self, _t_entry: Real, _frame: &RayFrame) -> bool {
+        true
+    }
+}
+
+/// TA_rec^B over `tree`, calling `visitor` on the leaves the ray passes, near to far.
+fn walk<S, C, V>(tree: &Tree, prims: &S, ray: &Ray, t_max: Real, visitor: &mut V, c: &mut C)
+where
+    S: PrimitiveSet + ?Sized,
+    C: Counter,
+    V: LeafVisitor,
+{
+    let frame = RayFrame::new(tree, ray);
+    let Some((mut entry, mut exit)) = frame.root_interval(tree, t_max) else {
+        return;
+    };
+    let nodes = &tree.nodes[..];
+    let mut stack = [EMPTY_FRAME; STACK_SIZE];
+    let mut top = 0usize;
+    let mut node_index = 0u32;
+    loop {
+        let node = nodes[node_index as usize];
+        c.traversal_step();
+        if !node.is_leaf() {
+            let (k, split) = (node.axis(), node.split());
+            let left = node_index + 1;
+            let right = node.right_child();
+            match frame.classify(k, split, &entry, &exit) {
+                Step::Only(Side::Left) => node_index = left,
+                Step::Only(Side::Right) => node_index = right,
+                Step::Both => {
+                    stack[top] = Frame {
+                        node: right,
+                        entry,
+                        exit,
+                    };
+                    top += 1;
+                    node_index = left;
+                }
+                Step::Cross {
+                    near,
+                    near_exit,
+                    far_entry,
+                } => {
+                    let (near_node, far_node) = match near {
+                        Side::Left => (left, right),
+                        Side::Right => (right, left),
+                    };
+                    let mut far_point = frame.point(far_entry);
+                    far_point.p[k] = split;
+                    stack[top] = Frame {
+                        node: far_node,
+                        entry: far_point,
+                        exit,
+                    };
+                    top += 1;
+                    exit = frame.point(near_exit);
+                    exit.p[k] = split;
+                    node_index = near_node;
+                }
+                Step::Nothing => return,
+            }
+            continue;
+        }
+        let indices = &tree.prim_indices[node.leaf_range()];
+        if !indices.is_empty() && visitor.visit(prims, ray, indices, c) {
+            return;
+        }
+        // Pop the next deferred cell that can still hold a better hit.
+        loop {
+            if top == 0 {
+                return;
+            }
+            top -= 1;
+            let f = stack[top];
+            if visitor.wants(f.entry.t, &frame) {
+                node_index = f.node;
+                entry = f.entry;
+                exit = f.exit;
+                break;
+            }
+        }
+    }
+}
+
+impl Tree {
+    /// The nearest hit with `0 < t <= t_max`, equal to [`crate::BruteForce`]'s.
+    pub fn nearest<S: PrimitiveSet + ?Sized, C: Counter>(
+        &self,
+        prims: &S,
+        ray: &Ray,
+        t_max: Real,
+        c: &mut C,
+    ) -> Option<Hit> {
+        let mut v = Nearest { t_max, best: None };
+        walk(self, prims, ray, t_max, &mut v, c);
+        v.best
+    }
+
+    /// Whether any primitive is hit with `0 < t <= t_max`; stops at the first one found.
+    pub fn occluded<S: PrimitiveSet + ?Sized, C: Counter>(
+        &self,
+        prims: &S,
+        ray: &Ray,
+        t_max: Real,
+        c: &mut C,
+    ) -> bool {
+        let mut v = AnyHit { t_max, hit: false };
+        walk(self, prims, ray, t_max, &mut v, c);
+        v.hit
+    }
+}

@@ -1,0 +1,269 @@
+//! Trees against brute force: same nearest hit (primitive, t, u, v), same any-hit answer, on
+//! random scenes built to hit the hard cases: coplanar, coincident, axis-aligned and degenerate
+//! triangles, primitives lying exactly in candidate planes, axis-parallel rays and rays lying in
+//! split planes.
+
+use accel::{Accel, AccelKind, AccelParams, BspParams, KdParams, PrimitiveSet};
+use geometry::{Aabb, Hit, Primitive, Ray, Real, Sphere, Triangle, Vec3};
+use proptest::prelude::*;
+
+/// Triangles first, then spheres: the layout the shading crate uses.
+#[derive(Debug, Clone)]
+struct Mixed {
+    tris: Vec<Triangle>,
+    spheres: Vec<Sphere>,
+}
+
+impl PrimitiveSet for Mixed {
+    fn len(&self) -> usize {
+        self.tris.len() + self.spheres.len()
+    }
+    fn bounds(&self, i: u32) -> Aabb {
+        match self.tris.get(i as usize) {
+            Some(t) => t.bounds(),
+            None => self.spheres[i as usize - self.tris.len()].bounds(),
+        }
+    }
+    fn clipped_bounds(&self, i: u32, cell: &Aabb) -> Aabb {
+        match self.tris.get(i as usize) {
+            Some(t) => t.clipped_bounds(cell),
+            None => self.spheres[i as usize - self.tris.len()].clipped_bounds(cell),
+        }
+    }
+    fn intersect(&self, i: u32, ray: &Ray, t_max: Real) -> Option<Hit> {
+        let h = match self.tris.get(i as usize) {
+            Some(t) => t.intersect(ray, t_max),
+            None => self.spheres[i as usize - self.tris.len()].intersect(ray, t_max),
+        };
+        h.map(|h| Hit::new(i, h))
+    }
+}
+
+/// Coordinates on a coarse grid, so that many primitives share planes, edges and vertices.
+fn grid() -> impl Strategy<Value = Real> {
+    (0i32..=8).prop_map(|i| i as Real * 0.5)
+}
+
+fn grid_point() -> impl Strategy<Value = Vec3> {
+    (grid(), grid(), grid()).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+fn free_point() -> impl Strategy<Value = Vec3> {
+    (0.0f32..4.0, 0.0f32..4.0, 0.0f32..4.0).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+fn point() -> impl Strategy<Value = Vec3> {
+    prop_oneof![3 => grid_point(), 1 => free_point()]
+}
+
+fn triangle() -> impl Strategy<Value = Triangle> {
+    prop_oneof![
+        // Anything on the grid: coplanar, axis-aligned, degenerate and coincident cases.
+        (point(), point(), point()).prop_map(|(a, b, c)| Triangle::new(a, b, c)),
+        // An axis-aligned triangle lying in a grid plane.
+        (0usize..3, grid(), point(), point(), point()).prop_map(|(k, s, mut a, mut b, mut c)| {
+            a[k] = s;
+            b[k] = s;
+            c[k] = s;
+            Triangle::new(a, b, c)
+        }),
+    ]
+}
+
+fn sphere() -> impl Strategy<Value = Sphere> {
+    (
+        point(),
+        prop_oneof![Just(0.25f32), Just(0.5), Just(1.0), 0.05f32..1.5],
+    )
+        .prop_map(|(c, r)| Sphere::new(c, r))
+}
+
+fn scene() -> impl Strategy<Value = Mixed> {
+    (
+        prop::collection::vec(triangle(), 0..60),
+        prop::collection::vec(sphere(), 0..12),
+    )
+        .prop_map(|(tris, spheres)| Mixed { tris, spheres })
+}
+
+fn direction() -> impl Strategy<Value = Vec3> {
+    prop_oneof![
+        // Axis-parallel and diagonal: components in {-1, 0, 1}.
+        (-1i32..=1, -1i32..=1, -1i32..=1)
+            .prop_filter("non-zero", |d| *d != (0, 0, 0))
+            .prop_map(|(x, y, z)| Vec3::new(x as Real, y as Real, z as Real)),
+        // One zero component: the ray stays in a plane x, y or z = const.
+        (0usize..3, -1.0f32..1.0, -1.0f32..1.0).prop_filter_map("non-zero", |(k, a, b)| {
+            let mut d = Vec3::new(a, b, a - b);
+            d[k] = 0.0;
+            (d.length() > 1e-3).then_some(d)
+        }),
+        (-1.0f32..1.0, -1.0f32..1.0, -1.0f32..1.0)
+            .prop_filter("non-zero", |d| Vec3::new(d.0, d.1, d.2).length() > 1e-3)
+            .prop_map(|(x, y, z)| Vec3::new(x, y, z)),
+    ]
+}
+
+fn ray() -> impl Strategy<Value = Ray> {
+    // Origins on the grid put axis-parallel rays exactly into candidate planes.
+    let origin = prop_oneof![
+        2 => grid_point(),
+        2 => (-2.0f32..6.0, -2.0f32..6.0, -2.0f32..6.0).prop_map(|(x, y, z)| Vec3::new(x, y, z)),
+    ];
+    (origin, direction()).prop_map(|(o, d)| Ray::new(o, d))
+}
+
+fn accels(s: &Mixed) -> Vec<Accel> {
+    let small = AccelParams {
+        bsp: BspParams {
+            max_depth: Some(12),
+            min_prims: 1,
+        },
+        kd: KdParams {
+            c_t: 1.0,
+            c_i: 2.0,
+            empty_bonus: 0.5,
+            max_depth: None,
+        },
+    };
+    vec![
+        Accel::build(AccelKind::Bsp, s),
+        Accel::build(AccelKind::Kd, s),
+        Accel::build_with(AccelKind::Bsp, s, &small),
+        Accel::build_with(AccelKind::Kd, s, &small),
+    ]
+}
+
+fn check(
+    s: &Mixed,
+    trees: &[Accel],
+    brute: &Accel,
+    ray: &Ray,
+    t_max: Real,
+) -> Result<(), TestCaseError> {
+    let want = brute.nearest(s, ray, t_max);
+    for tree in trees {
+        let got = tree.nearest(s, ray, t_max);
+        prop_assert_eq!(got, want, "{} nearest differs for {:?}", tree.kind(), ray);
+        prop_assert_eq!(
+            tree.occluded(s, ray, t_max),
+            want.is_some(),
+            "{} any-hit",
+            tree.kind()
+        );
+        if let Some(h) = want {
+            // Any-hit up to exactly the nearest distance sees it; just before, only ties.
+            prop_assert!(tree.occluded(s, ray, h.t));
+            let before = h.t * 0.999;
+            prop_assert_eq!(
+                tree.occluded(s, ray, before),
+                brute.occluded(s, ray, before),
+                "{} any-hit before nearest",
+                tree.kind()
+            );
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+    #[test]
+    fn trees_return_the_brute_force_nearest_hit(
+        s in scene(),
+        rays in prop::collection::vec(ray(), 40),
+        t_max in prop_oneof![Just(Real::INFINITY), 0.5f32..8.0],
+    ) {
+        let brute = Accel::build(AccelKind::None, &s);
+        let trees = accels(&s);
+        for r in &rays {
+            check(&s, &trees, &brute, r, t_max)?;
+        }
+    }
+
+    /// Rays through the vertices and along the edges of the scene's own triangles, where ties
+    /// between neighbours and cell boundaries meet.
+    #[test]
+    fn rays_through_vertices_and_edges(s in scene(), pick in prop::collection::vec((any::<prop::sample::Index>(), 0.0f32..1.0, direction()), 20)) {
+        prop_assume!(!s.tris.is_empty());
+        let brute = Accel::build(AccelKind::None, &s);
+        let trees = accels(&s);
+        for (i, f, d) in pick {
+            let t = s.tris[i.index(s.tris.len())];
+            let target = t.v[0] + (t.v[1] - t.v[0]) * f;
+            let r = Ray::new(target - d * 3.0, d);
+            check(&s, &trees, &brute, &r, Real::INFINITY)?;
+        }
+    }
+}
+
+#[test]
+fn empty_and_single_primitive_scenes() {
+    let empty = Mixed {
+        tris: vec![],
+        spheres: vec![],
+    };
+    let r = Ray::new(Vec3::ZERO, Vec3::X);
+    for kind in [AccelKind::Bsp, AccelKind::Kd] {
+        let a = Accel::build(kind, &empty);
+        assert!(a.nearest(&empty, &r, Real::INFINITY).is_none());
+        assert!(!a.occluded(&empty, &r, Real::INFINITY));
+    }
+    let one = Mixed {
+        tris: vec![],
+        spheres: vec![Sphere::new(Vec3::new(5.0, 0.0, 0.0), 1.0)],
+    };
+    for kind in [AccelKind::Bsp, AccelKind::Kd] {
+        let a = Accel::build(kind, &one);
+        let h = a.nearest(&one, &r, Real::INFINITY).unwrap();
+        assert_eq!((h.prim, h.t), (0, 4.0));
+        assert!(!a.occluded(&one, &r, 3.5));
+    }
+}
+
+#[test]
+fn all_primitives_in_one_plane_and_at_one_point() {
+    // A flat scene (every triangle in z = 1): flat cells must not produce NaN costs.
+    let mut tris = Vec::new();
+    for i in 0..10 {
+        for j in 0..10 {
+            let (x, y) = (i as Real, j as Real);
+            tris.push(Triangle::new(
+                Vec3::new(x, y, 1.0),
+                Vec3::new(x + 1.0, y, 1.0),
+                Vec3::new(x, y + 1.0, 1.0),
+            ));
+        }
+    }
+    // Coincident degenerate triangles at one point.
+    tris.extend(
+        (0..20).map(|_| Triangle::new(Vec3::splat(3.0), Vec3::splat(3.0), Vec3::splat(3.0))),
+    );
+    let s = Mixed {
+        tris,
+        spheres: vec![],
+    };
+    let brute = Accel::build(AccelKind::None, &s);
+    for kind in [AccelKind::Bsp, AccelKind::Kd] {
+        let a = Accel::build(kind, &s);
+        let st = a.stats();
+        assert!(st.sah_cost.is_finite() && st.nodes >= 1, "{kind}: {st:?}");
+        for i in 0..50 {
+            let o = Vec3::new(0.13 * i as Real, 0.21 * i as Real % 10.0, -1.0);
+            for d in [Vec3::Z, Vec3::new(0.1, 0.2, 1.0), Vec3::new(1.0, 0.0, 0.0)] {
+                let r = Ray::new(o, d);
+                assert_eq!(
+                    a.nearest(&s, &r, Real::INFINITY),
+                    brute.nearest(&s, &r, Real::INFINITY)
+                );
+            }
+            // In the plane of the triangles: grazing, parallel to every one of them.
+            let r = Ray::new(Vec3::new(-1.0, 0.37 * i as Real % 10.0, 1.0), Vec3::X);
+            assert_eq!(
+                a.nearest(&s, &r, Real::INFINITY),
+                brute.nearest(&s, &r, Real::INFINITY)
+            );
+        }
+    }
+}
