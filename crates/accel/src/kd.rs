@@ -477,3 +477,304 @@ fn merge(a: Vec<Event>, b: Vec<Event>) -> Vec<Event> {
     out.extend_from_slice(&b[j..]);
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use geometry::{Sphere, Triangle, Vec3};
+    use proptest::prelude::*;
+
+    /// The reference builder: at every node, every candidate plane is counted by looking at every
+    /// primitive (O(N^2) per node). It shares only the cost function and the rule for which
+    /// primitives are clipped again (straddlers only) with the real builder.
+    fn naive_build<S: PrimitiveSet + ?Sized>(prims: &S, params: &KdParams) -> Subtree {
+        let cost = SahCost::new(params);
+        let items: Vec<(u32, Aabb)> = (0..prims.len() as u32)
+            .map(|i| (i, prims.bounds(i)))
+            .filter(|(_, b)| !b.is_empty())
+            .collect();
+        let max_depth = params
+            .max_depth
+            .unwrap_or_else(|| default_max_depth(items.len()))
+            .min(MAX_TREE_DEPTH);
+        let mut out = Subtree::default();
+        naive_node(
+            prims,
+            &cost,
+            max_depth,
+            items,
+            set_bounds(prims),
+            0,
+            &mut out,
+        );
+        out
+    }
+
+    fn naive_node<S: PrimitiveSet + ?Sized>(
+        prims: &S,
+        cost: &SahCost,
+        max_depth: u32,
+        items: Vec<(u32, Aabb)>,
+        cell: Aabb,
+        depth: u32,
+        out: &mut Subtree,
+    ) {
+        let n = items.len();
+        let mut best = None;
+        if n > 0 && depth < max_depth && cell.surface_area() > 0.0 {
+            for k in 0..3 {
+                if !(cell.max[k] > cell.min[k]) {
+                    continue;
+                }
+                let mut candidates: Vec<Real> = items
+                    .iter()
+                    .flat_map(|(_, b)| [event_pos(b.min[k]), event_pos(b.max[k])])
+                    .collect();
+                candidates.sort_by(|a, b| a.total_cmp(b));
+                candidates.dedup();
+                for x in candidates {
+                    let flat = |b: &Aabb| event_pos(b.min[k]) == event_pos(b.max[k]);
+                    let lo = |b: &Aabb| event_pos(b.min[k]);
+                    let hi = |b: &Aabb| event_pos(b.max[k]);
+                    let n_p = items.iter().filter(|(_, b)| flat(b) && lo(b) == x).count();
+                    let n_l = items
+                        .iter()
+                        .filter(|(_, b)| if flat(b) { lo(b) < x } else { lo(b) < x })
+                        .count();
+                    let n_r = items
+                        .iter()
+                        .filter(|(_, b)| if flat(b) { lo(b) > x } else { hi(b) > x })
+                        .count();
+                    let l = cost.split(&cell, k, x, n_l + n_p, n_r);
+                    let r = cost.split(&cell, k, x, n_l, n_r + n_p);
+                    SplitChoice::offer(
+                        &mut best,
+                        SplitChoice {
+                            cost: l,
+                            axis: k,
+                            pos: x,
+                            planar_left: true,
+                        },
+                    );
+                    SplitChoice::offer(
+                        &mut best,
+                        SplitChoice {
+                            cost: r,
+                            axis: k,
+                            pos: x,
+                            planar_left: false,
+                        },
+                    );
+                }
+            }
+        }
+        let Some(split) = best.filter(|b| b.cost < cost.leaf(n)) else {
+            out.push_leaf(items.into_iter().map(|(i, _)| i));
+            return;
+        };
+        let (k, s) = (split.axis, split.pos);
+        let (left_cell, right_cell) = split_cell(&cell, k, s);
+        let (mut left, mut right) = (Vec::new(), Vec::new());
+        for (i, b) in items {
+            let (lo, hi) = (event_pos(b.min[k]), event_pos(b.max[k]));
+            let side = if lo == hi {
+                if lo < s || (lo == s && split.planar_left) {
+                    Side::Left
+                } else {
+                    Side::Right
+                }
+            } else if hi <= s {
+                Side::Left
+            } else if lo >= s {
+                Side::Right
+            } else {
+                Side::Both
+            };
+            match side {
+                Side::Left => left.push((i, b)),
+                Side::Right => right.push((i, b)),
+                Side::Both => {
+                    let l = prims.clipped_bounds(i, &left_cell);
+                    if !l.is_empty() {
+                        left.push((i, l));
+                    }
+                    let r = prims.clipped_bounds(i, &right_cell);
+                    if !r.is_empty() {
+                        right.push((i, r));
+                    }
+                }
+            }
+        }
+        let at = out.nodes.len();
+        out.nodes.push(Node::leaf(0, 0));
+        naive_node(prims, cost, max_depth, left, left_cell, depth + 1, out);
+        let right_index = out.nodes.len() as u32;
+        naive_node(prims, cost, max_depth, right, right_cell, depth + 1, out);
+        out.nodes[at] = Node::inner(k, s, right_index);
+    }
+
+    fn grid() -> impl Strategy<Value = f32> {
+        (0i32..=6).prop_map(|i| i as f32 * 0.5)
+    }
+
+    fn point() -> impl Strategy<Value = Vec3> {
+        prop_oneof![
+            (grid(), grid(), grid()).prop_map(|(x, y, z)| Vec3::new(x, y, z)),
+            (0.0f32..3.0, 0.0f32..3.0, 0.0f32..3.0).prop_map(|(x, y, z)| Vec3::new(x, y, z)),
+        ]
+    }
+
+    fn triangles() -> impl Strategy<Value = Vec<Triangle>> {
+        prop::collection::vec(
+            (point(), point(), point()).prop_map(|(a, b, c)| Triangle::new(a, b, c)),
+            0..80,
+        )
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+        #[test]
+        fn event_builder_matches_the_naive_builder(
+            tris in triangles(),
+            bonus in prop_oneof![Just(0.0f32), Just(0.8)],
+            c_t in prop_oneof![Just(1.0f32), Just(15.0)],
+        ) {
+            let params = KdParams { c_t, c_i: 20.0, empty_bonus: bonus, max_depth: None };
+            let (fast, _) = build_subtree(&tris, &params);
+            let naive = naive_build(&tris, &params);
+            prop_assert_eq!(fast, naive);
+        }
+
+        #[test]
+        fn sphere_scenes_match_too(
+            centres in prop::collection::vec(point(), 0..40),
+            r in 0.05f32..1.0,
+        ) {
+            let spheres: Vec<Sphere> = centres.into_iter().map(|c| Sphere::new(c, r)).collect();
+            let params = KdParams::default();
+            prop_assert_eq!(build_subtree(&spheres, &params).0, naive_build(&spheres, &params));
+        }
+    }
+
+    #[test]
+    fn parallel_build_equals_the_sequential_layout() {
+        // Large enough to take the rayon path at the top; the naive builder is sequential.
+        let mut tris = Vec::new();
+        let mut x = 0.5f32;
+        for _ in 0..(PARALLEL_MIN_PRIMS + 1500) {
+            // A cheap deterministic scatter.
+            x = (x * 3.7 + 0.123).fract();
+            let p = Vec3::new(
+                x * 10.0,
+                (x * 7.3).fract() * 10.0,
+                (x * 13.1).fract() * 10.0,
+            );
+            tris.push(Triangle::new(p, p + Vec3::X * 0.1, p + Vec3::Y * 0.1));
+        }
+        let params = KdParams::default();
+        let (fast, _) = build_subtree(&tris, &params);
+        assert!(fast.nodes.len() > 100);
+        assert_eq!(fast, naive_build(&tris, &params));
+    }
+
+    #[test]
+    fn sah_cost_of_halves_and_flat_cells() {
+        let cost = SahCost::new(&KdParams {
+            c_t: 1.0,
+            c_i: 1.0,
+            empty_bonus: 0.0,
+            max_depth: None,
+        });
+        let cube = Aabb::new(Vec3::ZERO, Vec3::ONE);
+        // Halving a unit cube: each half has area 4 of the cube's 6.
+        let k = cost.split(&cube, 0, 0.5, 3, 3);
+        assert!((k - (1.0 + (4.0 * 3.0 + 4.0 * 3.0) / 6.0)).abs() < 1e-12);
+        // A cell flat in z still has finite ratios.
+        let flat = Aabb::new(Vec3::ZERO, Vec3::new(2.0, 1.0, 0.0));
+        let k = cost.split(&flat, 0, 0.5, 1, 1);
+        assert!(k.is_finite());
+        assert!((k - (1.0 + 0.25 + 0.75)).abs() < 1e-12);
+        // The bonus applies only to an empty side with volume.
+        let bonus = SahCost::new(&KdParams {
+            c_t: 1.0,
+            c_i: 1.0,
+            empty_bonus: 0.5,
+            max_depth: None,
+        });
+        assert_eq!(
+            bonus.split(&cube, 0, 0.5, 0, 3),
+            0.5 * cost.split(&cube, 0, 0.5, 0, 3)
+        );
+        assert_eq!(
+            bonus.split(&cube, 0, 0.0, 0, 3),
+            cost.split(&cube, 0, 0.0, 0, 3)
+        );
+    }
+
+    #[test]
+    fn sweep_counts_planar_primitives_on_the_cheaper_side() {
+        // Three unit boxes on x: [0,1], a flat one at 1, [1,2]; the plane at 1 splits them.
+        let boxes = [
+            Aabb::new(Vec3::ZERO, Vec3::ONE),
+            Aabb::new(Vec3::new(1.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 1.0)),
+            Aabb::new(Vec3::new(1.0, 0.0, 0.0), Vec3::new(2.0, 1.0, 1.0)),
+        ];
+        let mut events: [Vec<Event>; 3] = Default::default();
+        for (i, b) in boxes.iter().enumerate() {
+            split_events(b, i as u32, &mut events);
+        }
+        sort_events(&mut events[0]);
+        let kinds: Vec<_> = events[0].iter().map(|e| (e.pos, e.kind)).collect();
+        assert_eq!(
+            kinds,
+            [
+                (0.0, START),
+                (1.0, END),
+                (1.0, PLANAR),
+                (1.0, START),
+                (2.0, END)
+            ]
+        );
+        let cell = Aabb::new(Vec3::ZERO, Vec3::new(2.0, 1.0, 1.0));
+        let cost = SahCost::new(&KdParams::default());
+        let mut best = None;
+        sweep(&cost, &cell, 0, &events[0], 3, &mut best);
+        let b = best.unwrap();
+        assert_eq!(b.pos, 1.0);
+        // Both sides have equal area: the planar primitive goes left (first found, ties kept).
+        assert!(b.planar_left);
+        assert_eq!(b.cost, cost.split(&cell, 0, 1.0, 2, 1));
+        let side = classify(&events[0], 3, &b);
+        assert_eq!(side, [Side::Left, Side::Left, Side::Right]);
+    }
+
+    #[test]
+    fn negative_zero_and_nan_bounds() {
+        assert_eq!(event_pos(-0.0).to_bits(), 0.0f32.to_bits());
+        assert!(ordered_bits(-1.0) < ordered_bits(-0.5));
+        assert!(ordered_bits(-0.5) < ordered_bits(0.0));
+        assert!(ordered_bits(0.0) < ordered_bits(f32::INFINITY));
+        // A sphere with NaN bounds is left out of the tree instead of poisoning it.
+        let spheres = vec![
+            Sphere::new(Vec3::ZERO, 1.0),
+            Sphere::new(Vec3::splat(f32::NAN), 1.0),
+            Sphere::new(Vec3::X * 3.0, 1.0),
+        ];
+        let tree = KdTree::build(&spheres, &KdParams::default());
+        assert!(!tree.tree().prim_indices().contains(&1));
+        assert!(tree.tree().prim_indices().contains(&0));
+        assert!(tree.tree().stats().sah_cost.is_finite());
+        // A NaN vertex does not make triangle bounds NaN (min/max skip it); the tree stays exact.
+        let tris = vec![
+            Triangle::new(Vec3::ZERO, Vec3::X, Vec3::Y),
+            Triangle::new(Vec3::splat(f32::NAN), Vec3::X, Vec3::Y),
+        ];
+        let tree = KdTree::build(&tris, &KdParams::default());
+        let ray = geometry::Ray::new(Vec3::new(0.25, 0.25, -1.0), Vec3::Z);
+        let hit = tree
+            .tree()
+            .nearest(&tris, &ray, f32::INFINITY, &mut crate::NoCount);
+        assert_eq!(hit.map(|h| h.prim), Some(0));
+    }
+}
