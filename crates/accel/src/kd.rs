@@ -537,10 +537,8 @@ mod tests {
                     let lo = |b: &Aabb| event_pos(b.min[k]);
                     let hi = |b: &Aabb| event_pos(b.max[k]);
                     let n_p = items.iter().filter(|(_, b)| flat(b) && lo(b) == x).count();
-                    let n_l = items
-                        .iter()
-                        .filter(|(_, b)| if flat(b) { lo(b) < x } else { lo(b) < x })
-                        .count();
+                    // Left: everything that begins before the plane, flat or not.
+                    let n_l = items.iter().filter(|(_, b)| lo(b) < x).count();
                     let n_r = items
                         .iter()
                         .filter(|(_, b)| if flat(b) { lo(b) > x } else { hi(b) > x })
