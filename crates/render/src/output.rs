@@ -1,0 +1,128 @@
+//! Image output: 8-bit PNG (sRGB or linear) and 32-bit float OpenEXR, chosen by extension.
+
+use anyhow::{bail, Context, Result};
+use shade::Film;
+use std::path::Path;
+
+/// The image formats `render` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// 8-bit RGB PNG.
+    Png,
+    /// Linear 32-bit float RGB OpenEXR.
+    Exr,
+}
+
+impl Format {
+    /// The format of `path` by its extension (case-insensitive).
+    pub fn from_path(path: &Path) -> Result<Format> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("png") => Ok(Format::Png),
+            Some("exr") => Ok(Format::Exr),
+            Some(other) => bail!(
+                "{}: cannot write '.{other}' images (expected .png or .exr)",
+                path.display()
+            ),
+            None => bail!(
+                "{}: no file extension to choose the image format (expected .png or .exr)",
+                path.display()
+            ),
+        }
+    }
+}
+
+/// The sRGB transfer function (IEC 61966-2-1) of a linear value, clamped to `[0, 1]`.
+pub fn linear_to_srgb(c: f32) -> f32 {
+    let c = c.clamp(0.0, 1.0);
+    if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// A value in `[0, 1]` (clamped; NaN becomes 0) to 8 bits, rounded as the peers round.
+pub fn to_u8(c: f32) -> u8 {
+    (c.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+}
+
+/// The film as 8-bit RGB rows: sRGB-encoded, or the linear values as they are (`linear`).
+pub fn to_rgb8(film: &Film, linear: bool) -> Vec<u8> {
+    let mut out = Vec::with_capacity(film.pixels().len() * 3);
+    for p in film.pixels() {
+        for c in p.to_array() {
+            out.push(if linear {
+                to_u8(c)
+            } else {
+                to_u8(linear_to_srgb(c))
+            });
+        }
+    }
+    out
+}
+
+/// Writes `film` to `path` in `format`; `linear_png` skips the sRGB curve for PNG.
+pub fn write(film: &Film, path: &Path, format: Format, linear_png: bool) -> Result<()> {
+    match format {
+        Format::Png => {
+            let buf = to_rgb8(film, linear_png);
+            image::save_buffer_with_format(
+                path,
+                &buf,
+                film.width(),
+                film.height(),
+                image::ExtendedColorType::Rgb8,
+                image::ImageFormat::Png,
+            )
+            .with_context(|| format!("{}: cannot write PNG", path.display()))
+        }
+        Format::Exr => {
+            let w = film.width() as usize;
+            let px = film.pixels();
+            exr::prelude::write_rgb_file(path, w, film.height() as usize, |x, y| {
+                let p = px[y * w + x];
+                (p.x, p.y, p.z)
+            })
+            .with_context(|| format!("{}: cannot write OpenEXR", path.display()))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formats_by_extension() {
+        assert_eq!(
+            Format::from_path(Path::new("a/b.png")).unwrap(),
+            Format::Png
+        );
+        assert_eq!(Format::from_path(Path::new("B.EXR")).unwrap(), Format::Exr);
+        let e = Format::from_path(Path::new("x.jpg"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(".jpg") && e.contains(".png"), "{e}");
+        assert!(Format::from_path(Path::new("noext")).is_err());
+    }
+
+    #[test]
+    fn srgb_curve_and_rounding() {
+        assert_eq!(linear_to_srgb(0.0), 0.0);
+        assert!((linear_to_srgb(1.0) - 1.0).abs() < 1e-6);
+        assert_eq!(linear_to_srgb(7.0), linear_to_srgb(1.0));
+        assert_eq!(to_u8(linear_to_srgb(1.0)), 255);
+        assert_eq!(linear_to_srgb(-1.0), 0.0);
+        // Linear 0.5 is sRGB 0.7354; the toe is linear.
+        assert!((linear_to_srgb(0.5) - 0.735_357).abs() < 1e-5);
+        assert!((linear_to_srgb(0.002) - 0.025_84).abs() < 1e-6);
+        assert_eq!(to_u8(0.5), 128);
+        assert_eq!(to_u8(1.0 / 255.0 * 0.49), 0);
+        assert_eq!(to_u8(f32::NAN), 0);
+        assert_eq!(to_u8(2.0), 255);
+    }
+}
