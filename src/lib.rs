@@ -7,3 +7,5 @@ pub use accel;
 pub use geometry;
 pub use scene;
 pub use shade;
+
+pub mod fixtures;

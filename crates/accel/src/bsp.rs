@@ -141,3 +141,115 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
         (left, right)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::NoCount;
+    use geometry::{Ray, Sphere, Triangle, Vec3};
+
+    #[test]
+    fn splits_at_the_midpoint_of_the_longest_axis_and_copies_straddlers() {
+        // Three spheres along x in [0, 8]: the root plane is x = 4; the middle one straddles it.
+        let s = vec![
+            Sphere::new(Vec3::new(1.0, 0.0, 0.0), 1.0),
+            Sphere::new(Vec3::new(4.0, 0.0, 0.0), 1.0),
+            Sphere::new(Vec3::new(7.0, 0.0, 0.0), 1.0),
+        ];
+        let t = BspTree::build(
+            &s,
+            &BspParams {
+                max_depth: Some(1),
+                min_prims: 1,
+            },
+        );
+        let nodes = t.tree().nodes();
+        assert_eq!(nodes.len(), 3);
+        assert_eq!((nodes[0].axis(), nodes[0].split()), (0, 4.0));
+        let left = &t.tree().prim_indices()[nodes[1].leaf_range()];
+        let right = &t.tree().prim_indices()[nodes[nodes[0].right_child() as usize].leaf_range()];
+        assert_eq!((left, right), (&[0, 1][..], &[1, 2][..]));
+        let st = t.tree().stats();
+        assert_eq!(
+            (st.nodes, st.leaves, st.references, st.max_depth),
+            (3, 2, 4, 1)
+        );
+        assert_eq!(st.avg_leaf_prims, 2.0);
+    }
+
+    #[test]
+    fn stops_at_min_prims_and_max_depth() {
+        let s: Vec<Sphere> = (0..64)
+            .map(|i| Sphere::new(Vec3::new(i as f32 * 3.0, 0.0, 0.0), 1.0))
+            .collect();
+        let few = BspTree::build(
+            &s,
+            &BspParams {
+                max_depth: None,
+                min_prims: 64,
+            },
+        );
+        assert_eq!(few.tree().stats().nodes, 1);
+        let shallow = BspTree::build(
+            &s,
+            &BspParams {
+                max_depth: Some(3),
+                min_prims: 1,
+            },
+        );
+        assert_eq!(shallow.tree().stats().max_depth, 3);
+        let deep = BspTree::build(
+            &s,
+            &BspParams {
+                max_depth: Some(20),
+                min_prims: 1,
+            },
+        );
+        assert!(deep.tree().stats().max_depth > 3);
+        // Every sphere stays reachable.
+        for (i, sp) in s.iter().enumerate() {
+            let r = Ray::new(sp.center - Vec3::Y * 5.0, Vec3::Y);
+            let h = deep
+                .tree()
+                .nearest(&s, &r, f32::INFINITY, &mut NoCount)
+                .unwrap();
+            assert_eq!(h.prim, i as u32);
+        }
+    }
+
+    #[test]
+    fn a_triangle_in_the_split_plane_goes_to_both_halves() {
+        let tris = vec![
+            Triangle::new(
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+            ),
+            Triangle::new(
+                Vec3::new(5.0, 0.0, 0.0),
+                Vec3::new(5.0, 1.0, 0.0),
+                Vec3::new(5.0, 0.0, 1.0),
+            ),
+            Triangle::new(
+                Vec3::new(9.0, 0.0, 0.0),
+                Vec3::new(10.0, 0.0, 0.0),
+                Vec3::new(10.0, 1.0, 0.0),
+            ),
+        ];
+        let t = BspTree::build(
+            &tris,
+            &BspParams {
+                max_depth: Some(1),
+                min_prims: 1,
+            },
+        );
+        assert_eq!(t.tree().nodes()[0].split(), 5.0);
+        assert_eq!(t.tree().stats().references, 4);
+        // Rays crossing it from either side find it at the plane.
+        for (x, d) in [(-1.0, Vec3::X), (11.0, -Vec3::X)] {
+            let r = Ray::new(Vec3::new(x, 0.25, 0.25), d);
+            let h = t.tree().nearest(&tris, &r, f32::INFINITY, &mut NoCount);
+            assert_eq!(h.map(|h| (h.prim, h.t)), Some((1, 6.0)));
+        }
+    }
+}
