@@ -157,25 +157,46 @@ fn run(args: &Args) -> Result<(), Failure> {
             .map_err(|e| Failure::Other(anyhow!("cannot start {n} threads: {e}")))?;
     }
 
+    let show_progress = !args.quiet && std::io::stderr().is_terminal();
+    let spinner = if show_progress {
+        let s = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr())
+            .with_style(ProgressStyle::default_spinner());
+        s.enable_steady_tick(std::time::Duration::from_millis(100));
+        s
+    } else {
+        ProgressBar::hidden()
+    };
+    spinner.set_message(format!("loading {}", args.scene.display()));
     let t_load = Instant::now();
     // LoadError's Display already names its cause: no source chain on top of it.
-    let scene = scene::load(&args.scene).map_err(|e| Failure::Input(anyhow!("{e}")))?;
+    let scene = scene::load(&args.scene).map_err(|e| {
+        spinner.finish_and_clear();
+        Failure::Input(anyhow!("{e}"))
+    })?;
     let load_s = t_load.elapsed().as_secs_f64();
     if !args.quiet {
         for w in &scene.warnings {
-            eprintln!("warning: {}: {w}", args.scene.display());
+            spinner.suspend(|| eprintln!("warning: {}: {w}", args.scene.display()));
         }
     }
-    let world =
-        World::new(&scene).map_err(|e| Failure::Input(anyhow!("{}: {e}", args.scene.display())))?;
-    let (width, height) = image_size(args.width, args.height, scene.resolution)
-        .map_err(|e| Failure::Input(anyhow!(e)))?;
-    let camera = Camera::for_scene(scene.camera.as_ref(), &world.bounding_box(), width, height)
-        .map_err(|e| Failure::Input(anyhow!("{}: {e}", args.scene.display())))?;
+    let setup = || -> anyhow::Result<(World, u32, u32, Camera)> {
+        let world = World::new(&scene).map_err(|e| anyhow!("{}: {e}", args.scene.display()))?;
+        let (width, height) =
+            image_size(args.width, args.height, scene.resolution).map_err(|e| anyhow!(e))?;
+        let camera = Camera::for_scene(scene.camera.as_ref(), &world.bounding_box(), width, height)
+            .map_err(|e| anyhow!("{}: {e}", args.scene.display()))?;
+        Ok((world, width, height, camera))
+    };
+    let (world, width, height, camera) = setup().map_err(|e| {
+        spinner.finish_and_clear();
+        Failure::Input(e)
+    })?;
 
+    spinner.set_message(format!("building {}", args.accel));
     let t_build = Instant::now();
     let accel = Accel::build(args.accel, &world);
     let build_s = t_build.elapsed().as_secs_f64();
+    spinner.finish_and_clear();
 
     let settings = Settings {
         max_depth: args.depth,
@@ -184,7 +205,7 @@ fn run(args: &Args) -> Result<(), Failure> {
         ..Settings::default()
     };
     let tiles = settings.tile_count(width, height);
-    let bar = if args.quiet || !std::io::stderr().is_terminal() {
+    let bar = if !show_progress {
         ProgressBar::hidden()
     } else {
         let bar = ProgressBar::with_draw_target(Some(tiles as u64), ProgressDrawTarget::stderr());
