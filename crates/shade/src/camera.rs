@@ -9,6 +9,8 @@ pub enum CameraError {
     NoViewDirection { from: Vec3, at: Vec3 },
     #[error("camera field of view {0} degrees is not in (0, 180)")]
     FieldOfView(Real),
+    #[error("the scene's bounds {min:?}..{max:?} are too large to frame with a camera")]
+    Unframable { min: Vec3, max: Vec3 },
     #[error("image size {width}x{height}: both must be positive")]
     ImageSize { width: u32, height: u32 },
 }
@@ -60,7 +62,9 @@ impl Camera {
         if fov_y_deg.is_nan() || fov_y_deg <= 0.0 || fov_y_deg >= 180.0 {
             return Err(CameraError::FieldOfView(fov_y_deg));
         }
-        let fwd = d.normalize();
+        // Scaled before normalising, so that huge vectors do not overflow their squared length.
+        let fwd = (d / d.abs().max_element()).normalize();
+        let up = up / up.abs().max_element();
         let mut right = fwd.cross(up).normalize_or_zero();
         if right == Vec3::ZERO || !right.is_finite() {
             let a = fwd.abs();
@@ -106,24 +110,27 @@ impl Camera {
         } else {
             *bounds
         };
-        let center = (b.min + b.max) * 0.5;
-        let mut radius = 0.5 * b.extent().length();
+        // In f64: the extent of huge (but finite) f32 bounds would overflow.
+        let (lo, hi) = (b.min.as_dvec3(), b.max.as_dvec3());
+        let center = (lo + hi) * 0.5;
+        let mut radius = 0.5 * (hi - lo).length();
         if radius <= 0.0 {
             radius = 1.0;
         }
-        let th = (0.5 * FRAMING_FOV_Y_DEG.to_radians()).tan();
-        let aspect = width as Real / height as Real;
+        let th = (0.5 * f64::from(FRAMING_FOV_Y_DEG).to_radians()).tan();
+        let aspect = f64::from(width) / f64::from(height);
         let half = th.min(th * aspect).atan();
         let dist = radius / half.sin();
-        let dir = Vec3::new(0.0, 0.5, 1.0).normalize();
-        Camera::look_at(
-            center + dir * dist,
-            center,
-            Vec3::Y,
-            FRAMING_FOV_Y_DEG,
-            width,
-            height,
-        )
+        let dir = glam::DVec3::new(0.0, 0.5, 1.0).normalize();
+        let from = (center + dir * dist).as_vec3();
+        let at = center.as_vec3();
+        if !from.is_finite() || from == at {
+            return Err(CameraError::Unframable {
+                min: b.min,
+                max: b.max,
+            });
+        }
+        Camera::look_at(from, at, Vec3::Y, FRAMING_FOV_Y_DEG, width, height)
     }
 
     /// The scene's camera, or [`Camera::framing`] of `bounds` when it has none.
@@ -212,10 +219,22 @@ mod tests {
         ));
         assert!(Camera::look_at(Vec3::ZERO, Vec3::Z, Vec3::Y, Real::NAN, 8, 8).is_err());
         assert!(Camera::look_at(Vec3::ZERO, Vec3::Z, Vec3::Y, 45.0, 0, 8).is_err());
-        let c = Camera::look_at(Vec3::ZERO, Vec3::Y * 3.0, Vec3::Y, 45.0, 8, 8).unwrap();
-        for (x, y) in [(0, 0), (7, 7), (3, 4)] {
-            assert!(c.ray(x, y).dir.is_finite());
+        for up in [Vec3::Y, Vec3::ZERO, Vec3::NAN] {
+            let c = Camera::look_at(Vec3::ZERO, Vec3::Y * 3.0, up, 45.0, 8, 8).unwrap();
+            for (x, y) in [(0, 0), (7, 7), (3, 4)] {
+                assert!(c.ray(x, y).dir.is_finite(), "up {up:?}");
+            }
         }
+        // Huge distances do not overflow.
+        let c = Camera::look_at(
+            Vec3::splat(-1e38),
+            Vec3::splat(1e38),
+            Vec3::Y * 1e38,
+            45.0,
+            8,
+            8,
+        );
+        assert!(c.unwrap().ray(4, 4).dir.is_finite());
     }
 
     #[test]
@@ -240,5 +259,17 @@ mod tests {
             }
         }
         assert!(Camera::framing(&Aabb::EMPTY, 8, 8).is_ok());
+        // Huge but finite bounds: framed in f64 when representable, an error when not.
+        let big = Aabb::new(Vec3::splat(-1e30), Vec3::splat(1e30));
+        assert!(Camera::framing(&big, 8, 8)
+            .unwrap()
+            .ray(4, 4)
+            .dir
+            .is_finite());
+        let huge = Aabb::new(Vec3::splat(-3e38), Vec3::splat(3e38));
+        assert!(matches!(
+            Camera::framing(&huge, 8, 8),
+            Err(CameraError::Unframable { .. })
+        ));
     }
 }
