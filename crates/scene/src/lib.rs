@@ -5,13 +5,36 @@
 //! file, the line or element, and what was expected.
 //!
 //! It must not know about accelerators, shading or image output.
+//!
+//! | extension | loader | camera and lights |
+//! |---|---|---|
+//! | `.nff` | [`nff`] (Eric Haines' Neutral File Format) | from the file |
+//! | `.obj` (+ `.mtl`) | [`obj`] (Wavefront OBJ through `tobj`) | none: the renderer frames the model |
+//! | `.gltf`, `.glb` | [`gltf`] (glTF 2.0 through the `gltf` crate's document model) | first perspective camera, `KHR_lights_punctual` lights |
+//!
+//! [`load`] picks the loader by extension; [`load_with`] takes [`LoadOptions`].
 
 use glam::Vec3;
 
 mod error;
+mod files;
+pub mod gltf;
+mod meshes;
 pub mod nff;
+pub mod obj;
 
 pub use error::LoadError;
+
+/// Options of the loaders that read files a model references.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// Read referenced files (glTF buffer URIs, OBJ `mtllib` files) even when they resolve outside
+    /// the model's folder: absolute paths, `file://` URIs, `..` that climbs out of the folder, or
+    /// symbolic links that lead out of it. Off by default, so that a model from elsewhere cannot
+    /// make the loader read arbitrary files; a refused glTF buffer is
+    /// [`LoadError::OutsideUri`], a refused `mtllib` a warning (default materials).
+    pub allow_outside_uris: bool,
+}
 
 /// A pinhole camera as scene files describe it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -123,14 +146,22 @@ impl Scene {
     }
 }
 
-/// Loads a scene file, choosing the loader by extension (`.nff` for now).
+/// Loads a scene file, choosing the loader by extension (`.nff`, `.obj`, `.gltf`, `.glb`, in any
+/// letter case), with the default [`LoadOptions`].
 pub fn load(path: &std::path::Path) -> Result<Scene, LoadError> {
+    load_with(path, &LoadOptions::default())
+}
+
+/// Loads a scene file, choosing the loader by extension, with `options`.
+pub fn load_with(path: &std::path::Path, options: &LoadOptions) -> Result<Scene, LoadError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("nff") => nff::load(path),
+        Some("obj") => obj::load(path, options),
+        Some("gltf" | "glb") => gltf::load(path, options),
         _ => Err(LoadError::UnknownFormat {
             path: path.to_path_buf(),
         }),
