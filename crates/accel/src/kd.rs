@@ -11,6 +11,7 @@
 use crate::tree::{default_max_depth, set_bounds, split_cell, Node, Subtree, Tree, MAX_TREE_DEPTH};
 use crate::PrimitiveSet;
 use geometry::{Aabb, Real};
+use rayon::prelude::*;
 
 /// Nodes with more primitives than this build their children in parallel.
 const PARALLEL_MIN_PRIMS: usize = 4096;
@@ -66,21 +67,56 @@ impl SahCost {
     }
 
     /// Cost of splitting `cell` at `pos` on axis `k` with `n_l` and `n_r` primitives on the two
-    /// sides. The cell must have a positive surface area (flat cells are leaves), so the area
-    /// ratios are finite, also when `cell` is flat on some axis.
-    #[inline]
+    /// sides (see [`AxisCost::split`]).
     pub fn split(&self, cell: &Aabb, k: usize, pos: Real, n_l: usize, n_r: usize) -> f64 {
+        self.axis(cell, k).split(pos, n_l, n_r)
+    }
+
+    /// The constants of every plane across axis `k` of `cell`, computed once per sweep.
+    #[inline]
+    pub fn axis(&self, cell: &Aabb, k: usize) -> AxisCost {
         let (a, b) = ((k + 1) % 3, (k + 2) % 3);
         let ea = f64::from(cell.max[a] - cell.min[a]);
         let eb = f64::from(cell.max[b] - cell.min[b]);
-        let lk = f64::from(pos - cell.min[k]);
-        let rk = f64::from(cell.max[k] - pos);
+        let ek = f64::from(cell.max[k] - cell.min[k]);
         let cap = ea * eb;
         let ring = ea + eb;
-        let area_l = cap + lk * ring;
-        let area_r = cap + rk * ring;
-        let area_v = cap + (lk + rk) * ring;
-        let cost = self.c_t + self.c_i * (area_l * n_l as f64 + area_r * n_r as f64) / area_v;
+        AxisCost {
+            min: cell.min[k],
+            max: cell.max[k],
+            cap,
+            ring,
+            c_t: self.c_t,
+            c_i_per_area: self.c_i / (cap + ek * ring),
+            empty_factor: self.empty_factor,
+        }
+    }
+}
+
+/// [`SahCost`] for planes across one axis of one cell. Areas are half surface areas (the
+/// factor 2 cancels in the ratios).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AxisCost {
+    min: Real,
+    max: Real,
+    cap: f64,
+    ring: f64,
+    c_t: f64,
+    c_i_per_area: f64,
+    empty_factor: f64,
+}
+
+impl AxisCost {
+    /// Cost of the plane at `pos` with `n_l` and `n_r` primitives on the two sides. The cell
+    /// must have a positive surface area (flat cells are leaves), so the area ratios are finite,
+    /// also when the cell is flat on some axis.
+    #[inline(always)]
+    pub fn split(&self, pos: Real, n_l: usize, n_r: usize) -> f64 {
+        let lk = f64::from(pos - self.min);
+        let rk = f64::from(self.max - pos);
+        let area_l = self.cap + lk * self.ring;
+        let area_r = self.cap + rk * self.ring;
+        let cost = self.c_t + self.c_i_per_area * (area_l * n_l as f64 + area_r * n_r as f64);
         let empty_side = (n_l == 0 && lk > 0.0) || (n_r == 0 && rk > 0.0);
         if empty_side {
             cost * self.empty_factor
@@ -187,6 +223,7 @@ pub(crate) fn sweep(
     n: usize,
     best: &mut Option<SplitChoice>,
 ) {
+    let axis = cost.axis(cell, k);
     let (mut n_l, mut n_r) = (0usize, n);
     let mut i = 0;
     while i < events.len() {
@@ -202,10 +239,7 @@ pub(crate) fn sweep(
         let planar = count(&mut i, PLANAR);
         let starts = count(&mut i, START);
         n_r -= planar + ends;
-        let (left, right) = (
-            cost.split(cell, k, pos, n_l + planar, n_r),
-            cost.split(cell, k, pos, n_l, n_r + planar),
-        );
+        let left = axis.split(pos, n_l + planar, n_r);
         SplitChoice::offer(
             best,
             SplitChoice {
@@ -215,15 +249,18 @@ pub(crate) fn sweep(
                 planar_left: true,
             },
         );
-        SplitChoice::offer(
-            best,
-            SplitChoice {
-                cost: right,
-                axis: k,
-                pos,
-                planar_left: false,
-            },
-        );
+        if planar > 0 {
+            let right = axis.split(pos, n_l, n_r + planar);
+            SplitChoice::offer(
+                best,
+                SplitChoice {
+                    cost: right,
+                    axis: k,
+                    pos,
+                    planar_left: false,
+                },
+            );
+        }
         n_l += starts + planar;
     }
 }
@@ -412,23 +449,28 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
                 }
             }
         }
-        for (k, events) in node.events.into_iter().enumerate() {
-            let keep = |map: &[u32], want: Side| {
-                events
-                    .iter()
-                    .filter(|e| side[e.prim as usize] == want)
-                    .map(|e| Event {
-                        prim: map[e.prim as usize],
-                        ..*e
-                    })
-                    .collect::<Vec<_>>()
-            };
-            let mut fresh_l = std::mem::take(&mut new_left[k]);
-            let mut fresh_r = std::mem::take(&mut new_right[k]);
+        let split_axis = |(events, (mut fresh_l, mut fresh_r)): AxisLists| {
             sort_events(&mut fresh_l);
             sort_events(&mut fresh_r);
-            left.events[k] = merge(keep(&to_left, Side::Left), fresh_l);
-            right.events[k] = merge(keep(&to_right, Side::Right), fresh_r);
+            let maps = [&to_left[..], &to_right[..]];
+            split_events_in_order(&events, &side, maps, [&fresh_l, &fresh_r])
+        };
+        let lists = node
+            .events
+            .into_iter()
+            .zip(new_left.into_iter().zip(new_right));
+        let split: Vec<_> = if n > PARALLEL_MIN_PRIMS {
+            lists
+                .collect::<Vec<_>>()
+                .into_par_iter()
+                .map(split_axis)
+                .collect()
+        } else {
+            lists.map(split_axis).collect()
+        };
+        for (k, [l, r]) in split.into_iter().enumerate() {
+            left.events[k] = l;
+            right.events[k] = r;
         }
         (left, right)
     }
@@ -442,39 +484,76 @@ pub(crate) fn choose_split<'e>(
     depth: u32,
     cell: &Aabb,
     n: usize,
-    events: impl Fn(usize) -> &'e [Event],
+    events: impl Fn(usize) -> &'e [Event] + Sync,
 ) -> Option<SplitChoice> {
     if n == 0 || depth >= max_depth || !(cell.surface_area() > 0.0) {
         return None;
     }
-    let mut best = None;
-    for k in 0..3 {
-        // A plane across a flat axis only makes copies of the cell: never cheaper than a leaf.
+    // A plane across a flat axis only makes copies of the cell: never cheaper than a leaf.
+    let axis_best = |k: usize| {
+        let mut best = None;
         if cell.max[k] > cell.min[k] {
             sweep(cost, cell, k, events(k), n, &mut best);
         }
+        best
+    };
+    let per_axis: [Option<SplitChoice>; 3] = if n > PARALLEL_MIN_PRIMS {
+        let (x, (y, z)) = rayon::join(
+            || axis_best(0),
+            || rayon::join(|| axis_best(1), || axis_best(2)),
+        );
+        [x, y, z]
+    } else {
+        [0, 1, 2].map(axis_best)
+    };
+    // Offered in axis order, the first cheapest plane wins as in one sequential sweep.
+    let mut best = None;
+    for c in per_axis.into_iter().flatten() {
+        SplitChoice::offer(&mut best, c);
     }
     best.filter(|b| b.cost < cost.leaf(n))
 }
 
-/// Merges two lists sorted by event key.
-fn merge(a: Vec<Event>, b: Vec<Event>) -> Vec<Event> {
-    if b.is_empty() {
-        return a;
-    }
-    let mut out = Vec::with_capacity(a.len() + b.len());
-    let (mut i, mut j) = (0, 0);
-    while i < a.len() && j < b.len() {
-        if b[j].key() < a[i].key() {
-            out.push(b[j]);
-            j += 1;
-        } else {
-            out.push(a[i]);
-            i += 1;
+/// One axis's events of a node and the fresh events of its straddlers in the two children.
+type AxisLists = (Vec<Event>, (Vec<Event>, Vec<Event>));
+
+/// The two children's event lists of one axis: the events of `parent` whose primitive went to
+/// one side only (renumbered by that side's map), merged with the side's `fresh` events of
+/// re-clipped straddlers. Inputs are sorted by key and renumbering keeps the order, so the
+/// results are sorted without a sort (Wald & Havran 2006, sec. 5.2).
+fn split_events_in_order(
+    parent: &[Event],
+    side: &[Side],
+    maps: [&[u32]; 2],
+    fresh: [&[Event]; 2],
+) -> [Vec<Event>; 2] {
+    let mut out: [Vec<Event>; 2] = [0, 1].map(|c| {
+        let want = if c == 0 { Side::Left } else { Side::Right };
+        // Each primitive has at most two events per axis.
+        let only = side.iter().filter(|&&s| s == want).count();
+        Vec::with_capacity((2 * only).min(parent.len()) + fresh[c].len())
+    });
+    let mut next = [0usize; 2];
+    for e in parent {
+        let c = match side[e.prim as usize] {
+            Side::Left => 0,
+            Side::Right => 1,
+            Side::Both => continue,
+        };
+        let e = Event {
+            prim: maps[c][e.prim as usize],
+            ..*e
+        };
+        let (f, j, o) = (fresh[c], &mut next[c], &mut out[c]);
+        while *j < f.len() && f[*j].key() < e.key() {
+            o.push(f[*j]);
+            *j += 1;
         }
+        o.push(e);
     }
-    out.extend_from_slice(&a[i..]);
-    out.extend_from_slice(&b[j..]);
+    for c in 0..2 {
+        out[c].extend_from_slice(&fresh[c][next[c]..]);
+    }
     out
 }
 
