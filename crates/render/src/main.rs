@@ -187,10 +187,22 @@ fn run(args: &Args) -> Result<(), Failure> {
             .map_err(|e| anyhow!("{}: {e}", args.scene.display()))?;
         Ok((world, width, height, camera))
     };
-    let (world, width, height, camera) = setup().map_err(|e| {
+    let (mut world, width, height, camera) = setup().map_err(|e| {
         spinner.finish_and_clear();
         Failure::Input(e)
     })?;
+    if world.lights().is_empty() {
+        // An unlit scene (OBJ and glTF files bring none) would render black.
+        world.add_light(camera.origin(), None);
+        if !args.quiet {
+            spinner.suspend(|| {
+                eprintln!(
+                    "warning: {}: the scene has no lights: added a white headlight at the camera",
+                    args.scene.display()
+                )
+            });
+        }
+    }
 
     spinner.set_message(format!("building {}", args.accel));
     let t_build = Instant::now();

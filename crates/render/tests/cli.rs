@@ -215,3 +215,29 @@ fn linear_png_skips_the_srgb_curve_and_exr_is_float() {
         .iter()
         .all(|c| c.sample_type == exr::meta::attribute::SampleType::F32));
 }
+
+#[test]
+fn a_scene_without_camera_and_lights_is_framed_and_headlit() {
+    let d = scratch("headlight");
+    let scene = d.join("bare.nff");
+    std::fs::write(&scene, "f 1 0 0 1 0 0 0 1\ns 3 2 1 0.5\n").unwrap();
+    let out = d.join("bare.png");
+    let o = render(&[
+        os(&scene),
+        os("-o"),
+        os(&out),
+        os("--width"),
+        os("24"),
+        os("--height"),
+        os("16"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("headlight"), "warned: {}", stderr(&o));
+    let img = image::open(&out).unwrap().to_rgb8();
+    // The sphere sits in the middle of the frame, lit (red) where it faces the camera.
+    let [r, g, b] = img.get_pixel(12, 8).0;
+    assert!(r > 200 && g == 0 && b == 0, "{:?}", [r, g, b]);
+    // The corners see the (black) background.
+    assert_eq!(img.get_pixel(0, 0).0, [0, 0, 0]);
+    assert_eq!(img.get_pixel(23, 15).0, [0, 0, 0]);
+}

@@ -125,6 +125,8 @@ pub struct World {
     smooth_normals: Vec<[Vec3; 3]>,
     materials: Vec<Material>,
     lights: Vec<PointLight>,
+    /// The lights' colours as given, for rescaling when lights are added.
+    light_colors: Vec<Option<Vec3>>,
     background: Vec3,
     bounds: Aabb,
 }
@@ -232,6 +234,7 @@ impl World {
                 intensity: light_intensity(l.color, scene.lights.len()),
             })
             .collect();
+        let light_colors = scene.lights.iter().map(|l| l.color).collect();
 
         let bounds = triangles
             .iter()
@@ -247,6 +250,7 @@ impl World {
             smooth_normals,
             materials,
             lights,
+            light_colors,
             background: scene.background,
             bounds,
         })
@@ -277,6 +281,20 @@ impl World {
 
     pub fn lights(&self) -> &[PointLight] {
         &self.lights
+    }
+
+    /// Adds a point light (a scene without lights gets a headlight this way); the intensities
+    /// of all lights are rescaled by [`light_intensity`] for the new count.
+    pub fn add_light(&mut self, position: Vec3, color: Option<Vec3>) {
+        self.light_colors.push(color);
+        self.lights.push(PointLight {
+            position,
+            intensity: Vec3::ZERO,
+        });
+        let n = self.lights.len();
+        for (l, c) in self.lights.iter_mut().zip(&self.light_colors) {
+            l.intensity = light_intensity(*c, n);
+        }
     }
 
     /// The colour of rays that hit nothing.
@@ -575,6 +593,29 @@ mod tests {
         };
         let w = World::new(&scene).unwrap();
         assert_eq!(w.material_of(0), n - 1);
+    }
+
+    #[test]
+    fn added_lights_rescale_all_intensities() {
+        let mut w = World::new(&Scene {
+            lights: vec![scene::Light {
+                position: Vec3::X,
+                color: Some(Vec3::new(1.0, 0.0, 0.0)),
+            }],
+            ..Scene::default()
+        })
+        .unwrap();
+        assert_eq!(w.lights()[0].intensity, Vec3::X);
+        w.add_light(Vec3::Y, None);
+        let s = 1.0 / 2f32.sqrt();
+        assert_eq!(w.lights()[0].intensity, Vec3::new(s, 0.0, 0.0));
+        assert_eq!(
+            w.lights()[1],
+            PointLight {
+                position: Vec3::Y,
+                intensity: Vec3::splat(s)
+            }
+        );
     }
 
     #[test]
