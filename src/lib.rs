@@ -9,3 +9,4 @@ pub use scene;
 pub use shade;
 
 pub mod fixtures;
+pub mod spd;

@@ -6,6 +6,7 @@
 use clap::{Parser, Subcommand};
 
 mod scaling;
+mod scenes;
 
 #[derive(Parser, Debug)]
 #[command(name = "xtask", about = "sahara repository tasks")]
@@ -18,10 +19,14 @@ struct Cli {
 enum Command {
     /// Times kd-tree builds on random triangle soups of growing size and fits the exponent.
     KdScaling(scaling::Args),
+    /// Generates the paper's test scenes (ships, tree, balls) as NFF files and checks Table 1's
+    /// counts; `--check` verifies the files on disk instead.
+    Scenes(scenes::Args),
 }
 
 fn main() -> anyhow::Result<()> {
     match Cli::parse().command {
         Command::KdScaling(args) => scaling::run(&args),
+        Command::Scenes(args) => scenes::run(&args),
     }
 }
