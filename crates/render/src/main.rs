@@ -10,7 +10,7 @@
 mod output;
 mod stats;
 
-use accel::{Accel, AccelKind};
+use accel::{Accel, AccelKind, AccelParams, BspParams, KdParams};
 use anyhow::{anyhow, Context};
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -45,6 +45,23 @@ struct Args {
     /// name lists them).
     #[arg(long, default_value = DEFAULT_ACCEL)]
     accel: AccelKind,
+    /// Depth limit of the BSP or kd-tree [default: 8 + 1.3 log2 N, at most 60].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=i64::from(accel::MAX_TREE_DEPTH)))]
+    max_depth: Option<u32>,
+    /// BSP: a node with at most this many primitives becomes a leaf.
+    #[arg(long, default_value_t = accel::BspParams::default().min_prims,
+          value_parser = clap::value_parser!(u32).range(1..))]
+    min_prims: u32,
+    /// kd-tree: cost of a traversal step (C_T in the SAH).
+    #[arg(long, default_value_t = accel::KdParams::default().c_t, value_parser = parse_cost)]
+    ct: f32,
+    /// kd-tree: cost of an intersection test (C_I in the SAH).
+    #[arg(long, default_value_t = accel::KdParams::default().c_i, value_parser = parse_cost)]
+    ci: f32,
+    /// kd-tree: fraction of the cost taken off splits that cut off empty space (0 = the
+    /// paper's cost).
+    #[arg(long, default_value_t = accel::KdParams::default().empty_bonus, value_parser = parse_bonus)]
+    empty_bonus: f32,
     /// Image width [default: the scene's, else 1024; with --height only, the scene's aspect].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SIZE as i64))]
     width: Option<u32>,
@@ -78,6 +95,42 @@ fn parse_ambient(s: &str) -> Result<f32, String> {
         Ok(k)
     } else {
         Err(format!("{s} is not a finite number >= 0"))
+    }
+}
+
+fn parse_cost(s: &str) -> Result<f32, String> {
+    let c: f32 = s.parse().map_err(|e| format!("{e}"))?;
+    if c.is_finite() && c > 0.0 {
+        Ok(c)
+    } else {
+        Err(format!("{s} is not a finite number > 0"))
+    }
+}
+
+fn parse_bonus(s: &str) -> Result<f32, String> {
+    let b: f32 = s.parse().map_err(|e| format!("{e}"))?;
+    if (0.0..1.0).contains(&b) {
+        Ok(b)
+    } else {
+        Err(format!("{s} is not in [0, 1)"))
+    }
+}
+
+impl Args {
+    /// The tree options given on the command line.
+    fn accel_params(&self) -> AccelParams {
+        AccelParams {
+            bsp: BspParams {
+                max_depth: self.max_depth,
+                min_prims: self.min_prims,
+            },
+            kd: KdParams {
+                c_t: self.ct,
+                c_i: self.ci,
+                empty_bonus: self.empty_bonus,
+                max_depth: self.max_depth,
+            },
+        }
     }
 }
 
@@ -206,7 +259,7 @@ fn run(args: &Args) -> Result<(), Failure> {
 
     spinner.set_message(format!("building {}", args.accel));
     let t_build = Instant::now();
-    let accel = Accel::build(args.accel, &world);
+    let accel = Accel::build_with(args.accel, &world, &args.accel_params());
     let build_s = t_build.elapsed().as_secs_f64();
     spinner.finish_and_clear();
 
@@ -310,9 +363,13 @@ fn run(args: &Args) -> Result<(), Failure> {
             s.rays.total() as f64 / render_s.max(1e-9) / 1e6
         );
         if settings.count_work {
+            let rays = s.rays.total().max(1) as f64;
             eprintln!(
-                "work {} traversal steps, {} intersection tests",
-                s.work.traversal_steps, s.work.intersection_tests
+                "work {} traversal steps, {} intersection tests ({:.2} N_TS, {:.2} N_IT per ray)",
+                s.work.traversal_steps,
+                s.work.intersection_tests,
+                s.work.traversal_steps as f64 / rays,
+                s.work.intersection_tests as f64 / rays
             );
         }
         eprintln!("wrote {}", args.output.display());

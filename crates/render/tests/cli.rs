@@ -241,3 +241,34 @@ fn a_scene_without_camera_and_lights_is_framed_and_headlit() {
     assert_eq!(img.get_pixel(0, 0).0, [0, 0, 0]);
     assert_eq!(img.get_pixel(23, 15).0, [0, 0, 0]);
 }
+
+#[test]
+fn tree_options_shape_the_tree_and_are_validated() {
+    let d = scratch("tree-options");
+    let out = d.join("out.png");
+    let figures = |accel: &str, extra: &[&str]| {
+        let stats = d.join(format!("{accel}.json"));
+        let mut args = vec![os(&example()), os("-o"), os(&out), os("--quiet")];
+        args.extend([os("--width"), os("32"), os("--height"), os("24")]);
+        args.extend([os("--accel"), os(accel), os("--stats"), os(&stats)]);
+        args.extend(extra.iter().map(os));
+        let o = render(&args);
+        assert_eq!(o.status.code(), Some(0), "stderr: {}", stderr(&o));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+        v["accel"].clone()
+    };
+    let shallow = figures("bsp", &["--max-depth", "2", "--min-prims", "1"]);
+    assert_eq!(shallow["kind"], "bsp");
+    assert!(shallow["max_depth"].as_u64().unwrap() <= 2, "{shallow}");
+    let deep = figures("bsp", &["--max-depth", "12", "--min-prims", "1"]);
+    assert!(deep["nodes"].as_u64() > shallow["nodes"].as_u64(), "{deep} vs {shallow}");
+    // Expensive traversal steps make a shallower kd-tree than cheap ones.
+    let cheap = figures("kd", &["--ct", "1", "--ci", "100"]);
+    let dear = figures("kd", &["--ct", "100", "--ci", "1"]);
+    assert!(cheap["nodes"].as_u64() > dear["nodes"].as_u64(), "{cheap} vs {dear}");
+    for bad in [["--ct", "0"], ["--ci", "nan"], ["--empty-bonus", "1.5"], ["--max-depth", "99"]] {
+        let o = render(&[os(&example()), os("-o"), os(&out), os(bad[0]), os(bad[1])]);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
+    }
+}
