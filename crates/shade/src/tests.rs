@@ -531,3 +531,67 @@ fn a_scene_without_camera_is_framed() {
         assert_eq!(out.film.get(31, y), scene.background);
     }
 }
+
+/// Renders `scene` with `kind`, counting rays.
+fn render_counted(scene: &Scene, kind: AccelKind, w: u32, h: u32) -> Rendered {
+    let world = World::new(scene).unwrap();
+    let accel = Accel::build(kind, &world);
+    let cam = scene.camera.unwrap();
+    let camera = Camera::look_at(cam.from, cam.at, cam.up, cam.fov_y_deg, w, h).unwrap();
+    let settings = Settings {
+        count_work: true,
+        ..Settings::default()
+    };
+    render(&world, &accel, &camera, &settings, Control::default()).unwrap()
+}
+
+#[test]
+fn a_huge_ground_seen_from_afar_never_shadows_itself() {
+    // A 4000 x 4000 ground square, seen at grazing angles from 300 units away, lit from low
+    // angles: nothing else is in the scene, so every shadow ray must reach its light. Hit points
+    // from `origin + t dir` (errors growing with t) instead of the vertices gave acne here.
+    for (light_pos, from) in [
+        (Vec3::new(900.0, 40.0, 100.0), Vec3::new(0.0, 3.0, -300.0)),
+        (Vec3::new(-50.0, 1.0, 1500.0), Vec3::new(10.0, 25.0, 400.0)),
+    ] {
+        let scene = Scene {
+            camera: Some(scene::Camera {
+                from,
+                at: Vec3::new(0.0, 0.0, 0.0),
+                up: Vec3::Y,
+                fov_y_deg: 60.0,
+                hither: 0.0,
+            }),
+            lights: vec![light(light_pos)],
+            materials: vec![mat(Vec3::ONE, 1.0, 0.0, 0.0)],
+            meshes: vec![ground(2000.0, 0)],
+            ..Scene::default()
+        };
+        for kind in [AccelKind::None, AccelKind::Kd] {
+            let out = render_counted(&scene, kind, 96, 64);
+            assert!(out.stats.rays.shadow > 1000, "{:?}", out.stats.rays);
+            assert_eq!(out.stats.hits.shadow, 0, "self-shadowed pixels with {kind}");
+        }
+    }
+}
+
+#[test]
+fn a_large_sphere_lit_at_grazing_angles_never_shadows_itself() {
+    let scene = Scene {
+        camera: Some(scene::Camera {
+            from: Vec3::new(0.0, 0.0, -3000.0),
+            at: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_y_deg: 40.0,
+            hither: 0.0,
+        }),
+        // The light sits almost in the silhouette plane: most lit points see it at grazing angles.
+        lights: vec![light(Vec3::new(5000.0, 10.0, 20.0))],
+        materials: vec![mat(Vec3::ONE, 1.0, 0.0, 0.0)],
+        spheres: vec![sphere(Vec3::new(0.0, 0.0, 0.0), 1000.0, 0)],
+        ..Scene::default()
+    };
+    let out = render_counted(&scene, AccelKind::Kd, 96, 96);
+    assert!(out.stats.rays.shadow > 1000, "{:?}", out.stats.rays);
+    assert_eq!(out.stats.hits.shadow, 0);
+}

@@ -340,24 +340,24 @@ impl World {
     /// flipped to the geometric normal's side (a blend that vanishes falls back to the
     /// geometric normal).
     #[inline]
+    ///
+    /// # Numerical robustness
+    /// The hit point is not `origin + t * dir`, whose error grows with the distance travelled,
+    /// but the barycentric blend of the triangle's vertices, or the point reprojected onto the
+    /// sphere: errors then scale with the primitive's own coordinates, which is what the origin
+    /// offset of Ray Tracing Gems ch. 6 (Waechter & Binder) is sized for. With `ray.at(t)`,
+    /// large triangles seen from afar shadow themselves (acne).
     pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
-        let position = ray.at(hit.t);
         let t_count = self.triangles.len() as u32;
-        let (mut ng, n) = if hit.prim < t_count {
+        let (position, (mut ng, n)) = if hit.prim < t_count {
             let tri = &self.triangles[hit.prim as usize];
-            let ng = tri.normal().normalize_or_zero();
-            let n = match self.vertex_normals(hit.prim) {
-                Some(vn) => {
-                    let w0 = 1.0 - hit.u - hit.v;
-                    (vn[0] * w0 + vn[1] * hit.u + vn[2] * hit.v).normalize_or(ng)
-                }
-                None => ng,
-            };
-            (ng, n)
+            let w0 = 1.0 - hit.u - hit.v;
+            let position = tri.v[0] * w0 + tri.v[1] * hit.u + tri.v[2] * hit.v;
+            (position, self.triangle_normals(tri, hit))
         } else {
             let s = &self.spheres[(hit.prim - t_count) as usize];
-            let ng = (position - s.center).normalize_or_zero();
-            (ng, ng)
+            let ng = (ray.at(hit.t) - s.center).normalize_or_zero();
+            (s.center + ng * s.radius, (ng, ng))
         };
         if ng.dot(ray.dir) > 0.0 {
             ng = -ng;
@@ -369,6 +369,20 @@ impl World {
             shading_normal: n,
             material: self.material_of(hit.prim),
         }
+    }
+
+    /// Geometric and shading normal of a triangle hit (not yet faced to the ray).
+    #[inline]
+    fn triangle_normals(&self, tri: &geometry::Triangle, hit: &Hit) -> (Vec3, Vec3) {
+        let ng = tri.normal().normalize_or_zero();
+        let n = match self.vertex_normals(hit.prim) {
+            Some(vn) => {
+                let w0 = 1.0 - hit.u - hit.v;
+                (vn[0] * w0 + vn[1] * hit.u + vn[2] * hit.v).normalize_or(ng)
+            }
+            None => ng,
+        };
+        (ng, n)
     }
 }
 
