@@ -5,6 +5,7 @@
 
 use clap::{Parser, Subcommand};
 
+mod bench;
 mod scaling;
 mod scenes;
 
@@ -22,11 +23,15 @@ enum Command {
     /// Generates the paper's test scenes (ships, tree, balls) as NFF files and checks Table 1's
     /// counts; `--check` verifies the files on disk instead.
     Scenes(scenes::Args),
+    /// Measures the paper's Table 2 (build, render and total per scene and accelerator) and
+    /// writes target/bench/table2.{md,json}; `--quick` runs it small, in seconds.
+    Bench(bench::Args),
 }
 
 fn main() -> anyhow::Result<()> {
     match Cli::parse().command {
         Command::KdScaling(args) => scaling::run(&args),
         Command::Scenes(args) => scenes::run(&args),
+        Command::Bench(args) => bench::run(&args),
     }
 }
