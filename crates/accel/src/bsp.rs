@@ -11,6 +11,9 @@ use geometry::Aabb;
 /// Nodes with more primitives than this build their children in parallel.
 const PARALLEL_MIN_PRIMS: usize = 4096;
 
+/// A split whose halves hold more than this many times the node's primitives is not made.
+const MAX_GROWTH: f64 = 1.8;
+
 /// Primitives of a node with their bounds clipped to the node's cell.
 type Items = Vec<(u32, Aabb)>;
 
@@ -24,10 +27,15 @@ pub struct BspParams {
 }
 
 impl Default for BspParams {
+    /// Chosen by a sweep of depth 12..32 and min-prims 1..8 on ships, tree and balls
+    /// (issue 3's note): the midpoint tree wastes levels on empty space, so deep trees win
+    /// (render time falls until depth ~32 on tree and balls), and 4 primitives per leaf was
+    /// as fast as 1 or 2 with a third of the nodes. `8 + 1.3 log2 N` gives 21, 31 and 33 on
+    /// the three scenes, at the measured optimum.
     fn default() -> Self {
         BspParams {
             max_depth: None,
-            min_prims: 2,
+            min_prims: 4,
         }
     }
 }
@@ -84,7 +92,14 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
         }
         let split = cell.min[k] + 0.5 * extent;
         let (left_cell, right_cell) = split_cell(&cell, k, split);
-        let (left, right) = self.distribute(items, k, split, &left_cell, &right_cell);
+        let (left, right) = self.distribute(&items, k, split, &left_cell, &right_cell);
+        // Cells smaller than their primitives copy nearly every primitive into both halves;
+        // past that point splitting only multiplies references (a soup of 100k spheres built to
+        // depth 30 made ~10^9 of them), so such a node stays a leaf.
+        if (left.len() + right.len()) as f64 > MAX_GROWTH * items.len() as f64 {
+            out.push_leaf(items.into_iter().map(|(i, _)| i));
+            return;
+        }
         let at = out.nodes.len();
         out.nodes.push(Node::leaf(0, 0));
         if left.len() + right.len() > PARALLEL_MIN_PRIMS {
@@ -114,14 +129,14 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
     /// again against each half. A primitive lying in the plane goes to both.
     fn distribute(
         &self,
-        items: Items,
+        items: &Items,
         k: usize,
         split: f32,
         left_cell: &Aabb,
         right_cell: &Aabb,
     ) -> (Items, Items) {
         let (mut left, mut right) = (Vec::new(), Vec::new());
-        for (i, b) in items {
+        for &(i, b) in items {
             let in_plane = b.min[k] == split && b.max[k] == split;
             let goes_left = b.min[k] < split || in_plane;
             let goes_right = b.max[k] > split || in_plane;
@@ -250,6 +265,33 @@ mod tests {
             let r = Ray::new(Vec3::new(x, 0.25, 0.25), d);
             let h = t.tree().nearest(&tris, &r, f32::INFINITY, &mut NoCount);
             assert_eq!(h.map(|h| (h.prim, h.t)), Some((1, 6.0)));
+        }
+    }
+
+    #[test]
+    fn a_dense_soup_does_not_multiply_references_without_bound() {
+        // 20k spheres far larger than the cells the default depth (about 27) would make.
+        let mut x = 0.37f32;
+        let mut next = || {
+            x = (x * 9.73 + 0.329).fract();
+            x
+        };
+        let s: Vec<Sphere> = (0..20_000)
+            .map(|_| Sphere::new(Vec3::new(next(), next(), next()), 0.03))
+            .collect();
+        let t = BspTree::build(&s, &BspParams::default());
+        let st = t.tree().stats();
+        assert!(st.references < 40 * s.len(), "{st:?}");
+        for (i, sp) in s.iter().enumerate().step_by(97) {
+            let r = Ray::new(sp.center - Vec3::Z * 2.0, Vec3::Z);
+            let brute = (0..s.len() as u32)
+                .filter_map(|j| crate::PrimitiveSet::intersect(&s, j, &r, f32::INFINITY))
+                .fold(None, |b: Option<geometry::Hit>, h| match b {
+                    Some(b) if !h.is_before(&b) => Some(b),
+                    _ => Some(h),
+                });
+            let got = t.tree().nearest(&s, &r, f32::INFINITY, &mut NoCount);
+            assert_eq!(got, brute, "sphere {i}");
         }
     }
 }
