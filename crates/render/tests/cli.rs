@@ -262,12 +262,23 @@ fn tree_options_shape_the_tree_and_are_validated() {
     assert_eq!(shallow["kind"], "bsp");
     assert!(shallow["max_depth"].as_u64().unwrap() <= 2, "{shallow}");
     let deep = figures("bsp", &["--max-depth", "12", "--min-prims", "1"]);
-    assert!(deep["nodes"].as_u64() > shallow["nodes"].as_u64(), "{deep} vs {shallow}");
+    assert!(
+        deep["nodes"].as_u64() > shallow["nodes"].as_u64(),
+        "{deep} vs {shallow}"
+    );
     // Expensive traversal steps make a shallower kd-tree than cheap ones.
     let cheap = figures("kd", &["--ct", "1", "--ci", "100"]);
     let dear = figures("kd", &["--ct", "100", "--ci", "1"]);
-    assert!(cheap["nodes"].as_u64() > dear["nodes"].as_u64(), "{cheap} vs {dear}");
-    for bad in [["--ct", "0"], ["--ci", "nan"], ["--empty-bonus", "1.5"], ["--max-depth", "99"]] {
+    assert!(
+        cheap["nodes"].as_u64() > dear["nodes"].as_u64(),
+        "{cheap} vs {dear}"
+    );
+    for bad in [
+        ["--ct", "0"],
+        ["--ci", "nan"],
+        ["--empty-bonus", "1.5"],
+        ["--max-depth", "99"],
+    ] {
         let o = render(&[os(&example()), os("-o"), os(&out), os(bad[0]), os(bad[1])]);
         assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
     }
