@@ -1,34 +1,46 @@
 //! The sahara command line: arguments, progress, output files, statistics.
 //!
-//! `render SCENE [-o OUT.png|OUT.exr] [--accel KIND] [--width W] [--height H] [--depth D]
-//! [--ambient K] [--threads N] [--linear-png] [--stats FILE.json] [--quiet]`
+//! `render SCENE.{nff,obj,gltf,glb} [-o OUT.png|OUT.exr] [--accel KIND] [--width W]
+//! [--height H] [--camera FROM,AT,UP,FOV] [--light X,Y,Z[,R,G,B]]... [--allow-outside-uris]
+//! [--depth D] [--ambient K] [--threads N] [--linear-png] [--stats FILE.json] [--quiet]`
 //!
 //! Exit status: 0 on success; 2 for bad arguments and for scenes that cannot be loaded (one
-//! line on stderr naming the file, the line and what was expected; no image is written); 1 for
-//! other failures (output not writable, render cancelled).
+//! line on stderr naming the file, the line or element and what was expected; no image is
+//! written); 1 for other failures (output not writable); 130 when interrupted by Ctrl-C
+//! (nothing written, previous files untouched).
+//!
+//! Outputs (the image and the `--stats` document) are written atomically
+//! ([`atomic::AtomicFile`]): both are written to temporary files first, then renamed over the
+//! targets.
 
+mod atomic;
+mod interrupt;
 mod output;
 mod stats;
 
 use accel::{Accel, AccelKind, AccelParams, BspParams, KdParams};
 use anyhow::{anyhow, Context};
+use atomic::AtomicFile;
 use clap::Parser;
+use glam::Vec3;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use output::Format;
 use shade::{Camera, Control, Settings, World};
 use stats::{AccelSection, RenderSection, SceneSection, StatsFile};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 /// The accelerator used when `--accel` is not given (parsed by `AccelKind::from_str`).
 const DEFAULT_ACCEL: &str = "kd";
 /// Image size when neither the command line nor the scene gives one.
 const DEFAULT_SIZE: (u32, u32) = (1024, 1024);
-/// The largest image edge accepted (a 16384² film takes 3 GiB).
+/// The largest image edge accepted.
 const MAX_SIZE: u32 = 16384;
+/// The most pixels accepted in all (2^27, e.g. 16384x8192: a 1.5 GiB film of linear RGB
+/// floats, plus the 8-bit copy being encoded).
+const MAX_PIXELS: u64 = 1 << 27;
 /// The largest `--depth`: mirror bounces recurse on the stack.
 const MAX_DEPTH: u32 = 64;
 
@@ -36,7 +48,7 @@ const MAX_DEPTH: u32 = 64;
 #[derive(Debug, Parser)]
 #[command(name = "render", version, about)]
 struct Args {
-    /// Scene file (.nff).
+    /// Scene file: .nff, .obj (+ its .mtl), .gltf or .glb.
     scene: PathBuf,
     /// Output image: .png (8-bit sRGB) or .exr (linear 32-bit float).
     #[arg(short, long, default_value = "out.png")]
@@ -68,6 +80,20 @@ struct Args {
     /// Image height [default: the scene's, else 1024; with --width only, the scene's aspect].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SIZE as i64))]
     height: Option<u32>,
+    /// Camera in place of the scene's (or of the automatic framing): from x,y,z, at x,y,z,
+    /// up x,y,z and the vertical field of view in degrees, 10 numbers.
+    #[arg(long, value_name = "FX,FY,FZ,AX,AY,AZ,UX,UY,UZ,FOV", allow_hyphen_values = true,
+          value_parser = parse_camera)]
+    camera: Option<CameraArg>,
+    /// A point light at x,y,z with colour r,g,b [default colour: white]; repeat for more. The
+    /// lights given replace the scene's. Intensities are colour / sqrt(number of lights).
+    #[arg(long, value_name = "X,Y,Z[,R,G,B]", allow_hyphen_values = true,
+          value_parser = parse_light)]
+    light: Vec<LightArg>,
+    /// Read files a model references (glTF buffers, OBJ material libraries) even when they lie
+    /// outside the model's folder (absolute paths, `..`, symbolic links leading out).
+    #[arg(long)]
+    allow_outside_uris: bool,
     /// Mirror bounces after the primary ray.
     #[arg(long, default_value_t = shade::DEFAULT_MAX_DEPTH,
           value_parser = clap::value_parser!(u32).range(0..=MAX_DEPTH as i64))]
@@ -87,6 +113,80 @@ struct Args {
     /// No progress bar, warnings or summary.
     #[arg(short, long)]
     quiet: bool,
+}
+
+/// `--camera`: a look-at camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct CameraArg {
+    from: Vec3,
+    at: Vec3,
+    up: Vec3,
+    fov_y_deg: f32,
+}
+
+/// `--light`: a point light; `color` `None` is white.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct LightArg {
+    position: Vec3,
+    color: Option<Vec3>,
+}
+
+/// Comma-separated finite numbers.
+fn parse_numbers(s: &str) -> Result<Vec<f32>, String> {
+    s.split(',')
+        .map(|t| {
+            let t = t.trim();
+            t.parse::<f32>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("'{t}' is not a finite number"))
+        })
+        .collect()
+}
+
+fn parse_camera(s: &str) -> Result<CameraArg, String> {
+    const WANT: &str = "expected 10 comma-separated numbers: from x,y,z, at x,y,z, up x,y,z and \
+                        the vertical field of view in degrees (e.g. 0,1,5,0,0,0,0,1,0,45)";
+    let v = parse_numbers(s).map_err(|e| format!("{e}; {WANT}"))?;
+    if v.len() != 10 {
+        return Err(format!("{} numbers given; {WANT}", v.len()));
+    }
+    let c = CameraArg {
+        from: Vec3::new(v[0], v[1], v[2]),
+        at: Vec3::new(v[3], v[4], v[5]),
+        up: Vec3::new(v[6], v[7], v[8]),
+        fov_y_deg: v[9],
+    };
+    if c.from == c.at {
+        return Err(format!(
+            "from and at are the same point: no view direction; {WANT}"
+        ));
+    }
+    if c.up == Vec3::ZERO {
+        return Err(format!("the up vector is zero; {WANT}"));
+    }
+    if !(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0) {
+        return Err(format!(
+            "the field of view {} is not between 0 and 180 degrees (exclusive)",
+            c.fov_y_deg
+        ));
+    }
+    Ok(c)
+}
+
+fn parse_light(s: &str) -> Result<LightArg, String> {
+    const WANT: &str = "expected x,y,z or x,y,z,r,g,b (3 or 6 comma-separated numbers, colour \
+                        components >= 0)";
+    let v = parse_numbers(s).map_err(|e| format!("{e}; {WANT}"))?;
+    let position = match v.len() {
+        3 | 6 => Vec3::new(v[0], v[1], v[2]),
+        n => return Err(format!("{n} numbers given; {WANT}")),
+    };
+    let color = (v.len() == 6).then(|| Vec3::new(v[3], v[4], v[5]));
+    if color.is_some_and(|c| c.min_element() < 0.0) {
+        return Err(format!("a colour component is negative; {WANT}"));
+    }
+    Ok(LightArg { position, color })
 }
 
 fn parse_ambient(s: &str) -> Result<f32, String> {
@@ -135,7 +235,8 @@ impl Args {
 }
 
 /// The image size: both given, or one given and the other from the scene's aspect, or the
-/// scene's resolution, or [`DEFAULT_SIZE`]; an error when an edge exceeds [`MAX_SIZE`].
+/// scene's resolution, or [`DEFAULT_SIZE`]; an error when an edge exceeds [`MAX_SIZE`] or the
+/// whole [`MAX_PIXELS`] (checked before anything of that size is allocated).
 fn image_size(
     width: Option<u32>,
     height: Option<u32>,
@@ -158,15 +259,35 @@ fn image_size(
             "image size {w}x{h} exceeds {MAX_SIZE} pixels per edge (set --width/--height)"
         ));
     }
+    if w * h > MAX_PIXELS {
+        return Err(format!(
+            "image size {w}x{h} is {} pixels, more than the {MAX_PIXELS} accepted (set \
+             --width/--height)",
+            w * h
+        ));
+    }
     Ok((w as u32, h as u32))
 }
 
-/// A failure and the exit status it maps to.
+/// A failure and the exit status it maps to (any failure after Ctrl-C: status 130).
 enum Failure {
     /// Bad arguments or an unloadable scene: status 2.
     Input(anyhow::Error),
     /// Anything else: status 1.
     Other(anyhow::Error),
+}
+
+/// A load error as one line; a refused URI suggests the flag that allows it.
+fn load_message(e: &scene::LoadError) -> String {
+    let msg = match e {
+        scene::LoadError::OutsideUri { path, element, uri } => format!(
+            "{}: {element}: the URI {uri:?} points outside the model's folder and was not read \
+             (pass --allow-outside-uris to read it)",
+            path.display()
+        ),
+        other => other.to_string(),
+    };
+    msg.replace(['\r', '\n'], " ")
 }
 
 /// The accelerator's structure figures for the stats file (none for brute force).
@@ -189,6 +310,11 @@ fn main() -> ExitCode {
     let args = Args::parse();
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
+        // A cancelled render, or a write refused after Ctrl-C: the temporary files are gone.
+        Err(_) if interrupt::interrupted() => {
+            eprintln!("interrupted: render stopped, no output written");
+            ExitCode::from(interrupt::EXIT_STATUS)
+        }
         Err(Failure::Input(e)) => {
             eprintln!("error: {e:#}");
             ExitCode::from(2)
@@ -203,6 +329,11 @@ fn main() -> ExitCode {
 fn run(args: &Args) -> Result<(), Failure> {
     // Check what can be checked before any work.
     let format = Format::from_path(&args.output).map_err(Failure::Input)?;
+    if let Err(e) = interrupt::install() {
+        if !args.quiet {
+            eprintln!("warning: no Ctrl-C handler ({e}): an interrupt ends the process at once");
+        }
+    }
     if let Some(n) = args.threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(n as usize)
@@ -222,9 +353,12 @@ fn run(args: &Args) -> Result<(), Failure> {
     spinner.set_message(format!("loading {}", args.scene.display()));
     let t_load = Instant::now();
     // LoadError's Display already names its cause: no source chain on top of it.
-    let scene = scene::load(&args.scene).map_err(|e| {
+    let options = scene::LoadOptions {
+        allow_outside_uris: args.allow_outside_uris,
+    };
+    let mut scene = scene::load_with(&args.scene, &options).map_err(|e| {
         spinner.finish_and_clear();
-        Failure::Input(anyhow!("{e}"))
+        Failure::Input(anyhow!(load_message(&e)))
     })?;
     let load_s = t_load.elapsed().as_secs_f64();
     if !args.quiet {
@@ -232,10 +366,30 @@ fn run(args: &Args) -> Result<(), Failure> {
             spinner.suspend(|| eprintln!("warning: {}: {w}", args.scene.display()));
         }
     }
+    if let Some(c) = args.camera {
+        scene.camera = Some(scene::Camera {
+            from: c.from,
+            at: c.at,
+            up: c.up,
+            fov_y_deg: c.fov_y_deg,
+            hither: 0.0,
+        });
+    }
+    if !args.light.is_empty() {
+        scene.lights = args
+            .light
+            .iter()
+            .map(|l| scene::Light {
+                position: l.position,
+                color: l.color,
+            })
+            .collect();
+    }
     let setup = || -> anyhow::Result<(World, u32, u32, Camera)> {
-        let world = World::new(&scene).map_err(|e| anyhow!("{}: {e}", args.scene.display()))?;
+        // The size first: nothing of that size is allocated before it is checked.
         let (width, height) =
             image_size(args.width, args.height, scene.resolution).map_err(|e| anyhow!(e))?;
+        let world = World::new(&scene).map_err(|e| anyhow!("{}: {e}", args.scene.display()))?;
         let camera = Camera::for_scene(scene.camera.as_ref(), &world.bounding_box(), width, height)
             .map_err(|e| anyhow!("{}: {e}", args.scene.display()))?;
         Ok((world, width, height, camera))
@@ -282,8 +436,8 @@ fn run(args: &Args) -> Result<(), Failure> {
         bar
     };
     let progress = |n: usize| bar.set_position(n as u64);
-    // Set by nothing yet: the hook for a later Ctrl-C handler.
-    let cancel = AtomicBool::new(false);
+    // From here on Ctrl-C cancels the render and the writes; the main thread cleans up.
+    interrupt::set_cooperative(true);
     let t_render = Instant::now();
     let rendered = shade::render(
         &world,
@@ -292,15 +446,24 @@ fn run(args: &Args) -> Result<(), Failure> {
         &settings,
         Control {
             progress: Some(&progress),
-            cancel: Some(&cancel),
+            cancel: Some(interrupt::flag()),
         },
     );
     let render_s = t_render.elapsed().as_secs_f64();
     bar.finish_and_clear();
     let rendered = rendered.map_err(|e| Failure::Other(e.into()))?;
 
-    output::write(&rendered.film, &args.output, format, args.linear_png).map_err(Failure::Other)?;
+    // Both outputs are written to temporary files, then renamed over their targets: a failure
+    // on the way leaves both previous files as they were.
+    let image_file = (|| -> anyhow::Result<AtomicFile> {
+        let mut f = AtomicFile::create(&args.output)?;
+        output::write(&rendered.film, &mut f, format, args.linear_png)?;
+        Ok(f)
+    })()
+    .with_context(|| format!("{}: cannot write {}", args.output.display(), format.name()))
+    .map_err(Failure::Other)?;
 
+    let mut stats_file = None;
     if let Some(path) = &args.stats {
         let doc = StatsFile {
             scene: SceneSection {
@@ -315,10 +478,23 @@ fn run(args: &Args) -> Result<(), Failure> {
             },
             render: RenderSection::new(render_s, width, height, &rendered.stats),
         };
-        let text = serde_json::to_string_pretty(&doc)
-            .context("cannot encode statistics")
-            .map_err(Failure::Other)?;
-        std::fs::write(path, text + "\n")
+        let f = (|| -> anyhow::Result<AtomicFile> {
+            let text = serde_json::to_string_pretty(&doc).context("cannot encode statistics")?;
+            let mut f = AtomicFile::create(path)?;
+            f.write_all(text.as_bytes())?;
+            f.write_all(b"\n")?;
+            Ok(f)
+        })()
+        .with_context(|| format!("{}: cannot write statistics", path.display()))
+        .map_err(Failure::Other)?;
+        stats_file = Some((path, f));
+    }
+    image_file
+        .commit()
+        .with_context(|| format!("{}: cannot write {}", args.output.display(), format.name()))
+        .map_err(Failure::Other)?;
+    if let Some((path, f)) = stats_file {
+        f.commit()
             .with_context(|| format!("{}: cannot write statistics", path.display()))
             .map_err(Failure::Other)?;
     }
@@ -409,6 +585,87 @@ mod tests {
         assert!(image_size(Some(16384), None, Some((1, 2))).is_err());
         // A zero scene resolution is ignored.
         assert_eq!(image_size(None, None, Some((0, 5))), Ok((1024, 1024)));
+        // The total is capped too: each edge may reach the limit, not both.
+        assert_eq!(image_size(Some(16384), Some(8192), None), Ok((16384, 8192)));
+        let e = image_size(Some(16384), Some(16384), None).unwrap_err();
+        assert!(e.contains("268435456 pixels"), "{e}");
+        assert!(image_size(None, None, Some((16384, 16384))).is_err());
+        assert!(image_size(None, Some(16384), Some((1, 1))).is_err());
+    }
+
+    #[test]
+    fn camera_and_light_arguments() {
+        let c = parse_camera("1, 2,3,0,0,0,0,1,0,45").unwrap();
+        assert_eq!(c.from, Vec3::new(1.0, 2.0, 3.0));
+        assert_eq!((c.at, c.up, c.fov_y_deg), (Vec3::ZERO, Vec3::Y, 45.0));
+        for (bad, says) in [
+            ("1,2,3", "3 numbers given"),
+            ("1,2,3,0,0,0,0,1,0,45,7", "11 numbers"),
+            ("1,2,x,0,0,0,0,1,0,45", "'x' is not a finite number"),
+            ("1,2,3,0,0,0,0,1,0,inf", "not a finite number"),
+            ("1,1,1,1,1,1,0,1,0,45", "same point"),
+            ("0,0,1,0,0,0,0,0,0,45", "up vector is zero"),
+            ("0,0,1,0,0,0,0,1,0,180", "between 0 and 180"),
+            ("0,0,1,0,0,0,0,1,0,0", "between 0 and 180"),
+        ] {
+            let e = parse_camera(bad).unwrap_err();
+            assert!(e.contains(says), "{bad}: {e}");
+        }
+        assert!(parse_camera("1,2").unwrap_err().contains("expected 10"));
+
+        assert_eq!(
+            parse_light("-1,2,3").unwrap(),
+            LightArg {
+                position: Vec3::new(-1.0, 2.0, 3.0),
+                color: None
+            }
+        );
+        assert_eq!(
+            parse_light("0,0,0,1,0.5,0").unwrap().color,
+            Some(Vec3::new(1.0, 0.5, 0.0))
+        );
+        for bad in ["1,2", "1,2,3,4", "1,2,3,1,1,-1", "1,nan,3", ""] {
+            let e = parse_light(bad).unwrap_err();
+            assert!(e.contains("expected x,y,z"), "{bad}: {e}");
+        }
+
+        // Negative numbers are values, not flags; lights repeat.
+        let a = Args::try_parse_from([
+            "render",
+            "m.obj",
+            "--camera",
+            "-1,-2,-3,0,0,0,0,1,0,30",
+            "--light",
+            "-5,5,5",
+            "--light",
+            "1,1,1,0,0,1",
+            "--allow-outside-uris",
+        ])
+        .unwrap();
+        assert_eq!(a.camera.unwrap().from, Vec3::new(-1.0, -2.0, -3.0));
+        assert_eq!(a.light.len(), 2);
+        assert_eq!(a.light[1].color, Some(Vec3::Z));
+        assert!(a.allow_outside_uris);
+        let a = Args::try_parse_from(["render", "m.obj"]).unwrap();
+        assert!(a.camera.is_none() && a.light.is_empty() && !a.allow_outside_uris);
+    }
+
+    #[test]
+    fn a_refused_uri_suggests_the_flag_on_one_line() {
+        let e = scene::LoadError::OutsideUri {
+            path: PathBuf::from("m/a.gltf"),
+            element: "buffer 0".into(),
+            uri: "../x\n.bin".into(),
+        };
+        let m = load_message(&e);
+        assert!(m.starts_with("m/a.gltf: buffer 0: "), "{m}");
+        assert!(m.contains("--allow-outside-uris"), "{m}");
+        let e = scene::LoadError::Element {
+            path: PathBuf::from("b.glb"),
+            element: "node 1".into(),
+            message: "two\nlines".into(),
+        };
+        assert_eq!(load_message(&e), "b.glb: node 1: two lines");
     }
 
     #[test]

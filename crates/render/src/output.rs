@@ -1,7 +1,10 @@
 //! Image output: 8-bit PNG (sRGB or linear) and 32-bit float OpenEXR, chosen by extension.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
+use image::codecs::png::PngEncoder;
+use image::ImageEncoder;
 use shade::Film;
+use std::io::{Seek, Write};
 use std::path::Path;
 
 /// The image formats `render` writes.
@@ -14,6 +17,14 @@ pub enum Format {
 }
 
 impl Format {
+    /// The format's name in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Png => "PNG",
+            Format::Exr => "OpenEXR",
+        }
+    }
+
     /// The format of `path` by its extension (case-insensitive).
     pub fn from_path(path: &Path) -> Result<Format> {
         let ext = path
@@ -65,29 +76,38 @@ pub fn to_rgb8(film: &Film, linear: bool) -> Vec<u8> {
     out
 }
 
-/// Writes `film` to `path` in `format`; `linear_png` skips the sRGB curve for PNG.
-pub fn write(film: &Film, path: &Path, format: Format, linear_png: bool) -> Result<()> {
+/// Encodes `film` in `format` into `out` (a file being written atomically, in `render`);
+/// `linear_png` skips the sRGB curve for PNG.
+pub fn write<W: Write + Seek>(
+    film: &Film,
+    out: &mut W,
+    format: Format,
+    linear_png: bool,
+) -> Result<()> {
     match format {
         Format::Png => {
             let buf = to_rgb8(film, linear_png);
-            image::save_buffer_with_format(
-                path,
-                &buf,
-                film.width(),
-                film.height(),
-                image::ExtendedColorType::Rgb8,
-                image::ImageFormat::Png,
-            )
-            .with_context(|| format!("{}: cannot write PNG", path.display()))
+            PngEncoder::new(out)
+                .write_image(
+                    &buf,
+                    film.width(),
+                    film.height(),
+                    image::ExtendedColorType::Rgb8,
+                )
+                .map_err(anyhow::Error::from)
         }
         Format::Exr => {
+            use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
             let w = film.width() as usize;
             let px = film.pixels();
-            exr::prelude::write_rgb_file(path, w, film.height() as usize, |x, y| {
+            let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
                 let p = px[y * w + x];
                 (p.x, p.y, p.z)
-            })
-            .with_context(|| format!("{}: cannot write OpenEXR", path.display()))
+            });
+            Image::from_channels((w, film.height() as usize), channels)
+                .write()
+                .to_buffered(out)
+                .map_err(anyhow::Error::from)
         }
     }
 }

@@ -283,3 +283,206 @@ fn tree_options_shape_the_tree_and_are_validated() {
         assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
     }
 }
+
+/// The names in folder `d`, sorted.
+fn entries(d: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn camera_and_light_arguments_are_validated() {
+    let d = scratch("override-args");
+    let out = d.join("out.png");
+    for (bad, says) in [
+        (["--camera", "1,2,3"], "expected 10 comma-separated numbers"),
+        (["--camera", "0,0,5,0,0,0,0,1,0,200"], "between 0 and 180"),
+        (["--camera", "1,1,1,1,1,1,0,1,0,45"], "same point"),
+        (["--light", "1,2"], "expected x,y,z or x,y,z,r,g,b"),
+        (["--light", "1,2,3,0,-1,0"], "negative"),
+    ] {
+        let o = render(&[os(&example()), os("-o"), os(&out), os(bad[0]), os(bad[1])]);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{bad:?}: {}", stderr(&o));
+        assert!(!out.exists(), "{bad:?}");
+    }
+}
+
+#[test]
+fn sizes_above_the_limits_exit_2_before_rendering() {
+    let d = scratch("limits");
+    let out = d.join("out.png");
+    // Each edge is allowed, the total is not.
+    let o = render(&[
+        os(&example()),
+        os("-o"),
+        os(&out),
+        os("--width"),
+        os("16384"),
+        os("--height"),
+        os("16384"),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("134217728"), "{}", stderr(&o));
+    // A scene asking for too large an image, and --width beyond the edge limit.
+    let huge = d.join("huge.nff");
+    std::fs::write(
+        &huge,
+        "v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 40\nhither 1\nresolution 40000 30000\nl 0 0 5\ns 0 0 0 1\n",
+    )
+    .unwrap();
+    let o = render(&[os(&huge), os("-o"), os(&out)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("16384 pixels per edge"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(stderr(&o).trim().lines().count(), 1, "{}", stderr(&o));
+    let o = render(&[
+        os(&example()),
+        os("-o"),
+        os(&out),
+        os("--width"),
+        os("16385"),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!out.exists());
+    assert_eq!(entries(&d), ["huge.nff"]);
+}
+
+#[test]
+fn failed_writes_leave_no_temporary_file_and_keep_the_previous_files() {
+    let d = scratch("atomic");
+    let out = d.join("out.png");
+    let stats = d.join("stats.json");
+    // The image's place is taken by a folder: the rename fails after the image was written.
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(&stats, "previous stats").unwrap();
+    let args = |out: &Path, stats: &Path| {
+        vec![
+            os(&example()),
+            os("-o"),
+            os(out),
+            os("--stats"),
+            os(stats),
+            os("--width"),
+            os("16"),
+            os("-q"),
+        ]
+    };
+    let o = render(&args(&out, &stats));
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("out.png: cannot write PNG"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(out.is_dir());
+    assert_eq!(std::fs::read_to_string(&stats).unwrap(), "previous stats");
+    assert_eq!(entries(&d), ["out.png", "stats.json"]);
+
+    // A good run replaces both files, through temporary files that are gone afterwards.
+    let png = d.join("good.png");
+    std::fs::write(&png, "previous image").unwrap();
+    let o = render(&args(&png, &stats));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(image::image_dimensions(&png).unwrap(), (16, 12));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&stats).unwrap()).unwrap();
+    assert_eq!(v["render"]["width"], 16);
+    assert_eq!(entries(&d), ["good.png", "out.png", "stats.json"]);
+
+    // An EXR goes the same way.
+    let exr = d.join("x.exr");
+    let o = render(&[
+        os(&example()),
+        os("-o"),
+        os(&exr),
+        os("--width"),
+        os("8"),
+        os("-q"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(exr::meta::MetaData::read_from_file(&exr, false).is_ok());
+    assert_eq!(entries(&d), ["good.png", "out.png", "stats.json", "x.exr"]);
+}
+
+/// A slow scene: 1600 spheres in a grid, for brute force at a large size.
+#[cfg(unix)]
+fn many_spheres(path: &Path) {
+    let mut s = String::from("v\nfrom 0 0 30\nat 0 0 0\nup 0 1 0\nangle 40\nhither 1\n");
+    s += "resolution 64 64\nl 5 5 30\nf 1 0 0 1 0 0 0 1\n";
+    for i in 0..40 {
+        for j in 0..40 {
+            s += &format!("s {} {} 0 0.4\n", i - 20, j - 20);
+        }
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_the_render_with_130_and_leaves_the_previous_files() {
+    use std::process::Stdio;
+    use std::time::{Duration, Instant};
+
+    let d = scratch("interrupt");
+    let scene = d.join("many.nff");
+    many_spheres(&scene);
+    let out = d.join("out.png");
+    let stats = d.join("stats.json");
+    std::fs::write(&out, "previous image").unwrap();
+    std::fs::write(&stats, "previous stats").unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_render"))
+        .args([os(&scene), os("-o"), os(&out), os("--stats"), os(&stats)])
+        .args(["--accel", "none", "--width", "2048", "--height", "2048"])
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run render");
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the render finished before the interrupt: make it slower"
+    );
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("run kill");
+    assert!(kill.success());
+    let sent = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if sent.elapsed() > Duration::from_secs(20) {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("render still running 20 s after SIGINT");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    let waited = sent.elapsed();
+    let mut err = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    assert_eq!(status.code(), Some(130), "status {status:?}, stderr: {err}");
+    assert!(
+        waited < Duration::from_secs(5),
+        "stopped promptly: {waited:?}"
+    );
+    // Stopped by the render itself (not by the handler before it started), which cleaned up.
+    assert!(err.contains("interrupted: render stopped"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "previous image");
+    assert_eq!(std::fs::read_to_string(&stats).unwrap(), "previous stats");
+    assert_eq!(
+        entries(&d),
+        ["many.nff", "out.png", "stats.json"],
+        "no temporary files"
+    );
+}
