@@ -28,6 +28,8 @@ pub struct KdParams {
     pub empty_bonus: f32,
     /// Depth limit; `None` takes [`default_max_depth`] of the primitive count.
     pub max_depth: Option<u32>,
+    /// How candidate planes are found.
+    pub build: KdBuild,
 }
 
 impl Default for KdParams {
@@ -37,6 +39,46 @@ impl Default for KdParams {
             c_i: 20.0,
             empty_bonus: 0.0,
             max_depth: None,
+            build: KdBuild::Exact,
+        }
+    }
+}
+
+/// The kd build strategy: a speed knob only, the traversal stays exact either way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KdBuild {
+    /// Every primitive boundary is a candidate (Wald & Havran 2006): the best SAH tree.
+    Exact,
+    /// Nodes with more than `exact_below` primitives evaluate the cost at `bins - 1` evenly
+    /// spaced planes per axis (binned SAH after Wald 2007 and Shevtsov et al. 2007); smaller
+    /// nodes use the exact sweep. Faster to build, slightly worse tree.
+    Binned { bins: u32, exact_below: u32 },
+}
+
+impl KdBuild {
+    /// Binned SAH with `bins` bins above [`crate::binned::EXACT_BELOW`] primitives.
+    pub fn binned(bins: u32) -> Self {
+        KdBuild::Binned {
+            bins,
+            exact_below: crate::binned::EXACT_BELOW as u32,
+        }
+    }
+}
+
+impl std::str::FromStr for KdBuild {
+    type Err = String;
+    /// `exact`, `binned` (32 bins) or `binned:BINS` with 2 <= BINS <= 1024.
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.split_once(':') {
+            None if s == "exact" => Ok(KdBuild::Exact),
+            None if s == "binned" => Ok(KdBuild::binned(32)),
+            Some(("binned", n)) => match n.parse::<u32>() {
+                Ok(bins) if (2..=1024).contains(&bins) => Ok(KdBuild::binned(bins)),
+                _ => Err(format!("bins must be an integer in 2..=1024, found '{n}'")),
+            },
+            _ => Err(format!(
+                "unknown kd build '{s}' (expected exact, binned or binned:BINS)"
+            )),
         }
     }
 }
@@ -297,7 +339,7 @@ fn classify(events: &[Event], n: usize, split: &SplitChoice) -> Vec<Side> {
 
 /// A node waiting to be built: its cell, its primitives (global indices, ascending) and their
 /// events, sorted per axis.
-struct Pending {
+pub(crate) struct Pending {
     cell: Aabb,
     prims: Vec<u32>,
     events: [Vec<Event>; 3],
@@ -329,43 +371,60 @@ pub(crate) fn build_subtree<S: PrimitiveSet + ?Sized>(
     params: &KdParams,
 ) -> (Subtree, Aabb) {
     let bounds = set_bounds(prims);
-    let mut root = Pending {
-        cell: bounds,
-        prims: Vec::new(),
-        events: Default::default(),
-        depth: 0,
-    };
-    for i in 0..prims.len() as u32 {
-        let b = prims.bounds(i);
-        if !b.is_empty() {
-            split_events(&b, root.prims.len() as u32, &mut root.events);
-            root.prims.push(i);
-        }
-    }
-    for list in &mut root.events {
-        sort_events(list);
-    }
+    let items: Vec<(u32, Aabb)> = (0..prims.len() as u32)
+        .map(|i| (i, prims.bounds(i)))
+        .filter(|(_, b)| !b.is_empty())
+        .collect();
     let builder = Builder {
         prims,
         cost: SahCost::new(params),
         max_depth: params
             .max_depth
-            .unwrap_or_else(|| default_max_depth(root.prims.len()))
+            .unwrap_or_else(|| default_max_depth(items.len()))
             .min(MAX_TREE_DEPTH),
     };
     let mut out = Subtree::default();
-    builder.node(root, &mut out);
+    match params.build {
+        KdBuild::Exact => builder.node(Pending::from_items(bounds, &items, 0), &mut out),
+        KdBuild::Binned { bins, exact_below } => {
+            let how = crate::binned::Binning {
+                bins: bins.max(2) as usize,
+                exact_below: exact_below as usize,
+            };
+            crate::binned::node(&builder, &how, items, bounds, 0, &mut out)
+        }
+    }
     (out, bounds)
 }
 
-struct Builder<'a, S: ?Sized> {
-    prims: &'a S,
-    cost: SahCost,
-    max_depth: u32,
+impl Pending {
+    /// A node for the exact sweep from primitives (ascending) and their clipped bounds.
+    pub(crate) fn from_items(cell: Aabb, items: &[(u32, Aabb)], depth: u32) -> Self {
+        let mut node = Pending {
+            cell,
+            prims: Vec::with_capacity(items.len()),
+            events: Default::default(),
+            depth,
+        };
+        for (j, (i, b)) in items.iter().enumerate() {
+            split_events(b, j as u32, &mut node.events);
+            node.prims.push(*i);
+        }
+        for list in &mut node.events {
+            sort_events(list);
+        }
+        node
+    }
+}
+
+pub(crate) struct Builder<'a, S: ?Sized> {
+    pub prims: &'a S,
+    pub cost: SahCost,
+    pub max_depth: u32,
 }
 
 impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
-    fn node(&self, node: Pending, out: &mut Subtree) {
+    pub(crate) fn node(&self, node: Pending, out: &mut Subtree) {
         let Some(split) = self.choose(&node) else {
             out.push_leaf(node.prims);
             return;
@@ -717,7 +776,7 @@ mod tests {
             bonus in prop_oneof![Just(0.0f32), Just(0.8)],
             c_t in prop_oneof![Just(1.0f32), Just(15.0)],
         ) {
-            let params = KdParams { c_t, c_i: 20.0, empty_bonus: bonus, max_depth: None };
+            let params = KdParams { c_t, c_i: 20.0, empty_bonus: bonus, ..KdParams::default() };
             let (fast, _) = build_subtree(&tris, &params);
             let naive = naive_build(&tris, &params);
             prop_assert_eq!(fast, naive);
@@ -761,7 +820,7 @@ mod tests {
             c_t: 1.0,
             c_i: 1.0,
             empty_bonus: 0.0,
-            max_depth: None,
+            ..KdParams::default()
         });
         let cube = Aabb::new(Vec3::ZERO, Vec3::ONE);
         // Halving a unit cube: each half has area 4 of the cube's 6.
@@ -777,7 +836,7 @@ mod tests {
             c_t: 1.0,
             c_i: 1.0,
             empty_bonus: 0.5,
-            max_depth: None,
+            ..KdParams::default()
         });
         assert_eq!(
             bonus.split(&cube, 0, 0.5, 0, 3),
@@ -853,5 +912,46 @@ mod tests {
             .tree()
             .nearest(&tris, &ray, f32::INFINITY, &mut crate::NoCount);
         assert_eq!(hit.map(|h| h.prim), Some(0));
+    }
+
+    #[test]
+    fn kd_build_names() {
+        assert_eq!("exact".parse(), Ok(KdBuild::Exact));
+        assert_eq!("binned".parse(), Ok(KdBuild::binned(32)));
+        assert_eq!("binned:8".parse(), Ok(KdBuild::binned(8)));
+        for bad in ["binned:1", "binned:x", "binned:", "sah", "exact:3"] {
+            assert!(bad.parse::<KdBuild>().is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn binned_builds_a_tree_close_to_the_exact_one() {
+        let mut tris = Vec::new();
+        let mut x = 0.25f32;
+        for _ in 0..20_000 {
+            x = (x * 7.77 + 0.219).fract();
+            let p = Vec3::new(
+                x * 10.0,
+                (x * 5.3).fract() * 10.0,
+                (x * 11.7).fract() * 10.0,
+            );
+            tris.push(Triangle::new(p, p + Vec3::X * 0.2, p + Vec3::Z * 0.2));
+        }
+        let exact = KdTree::build(&tris, &KdParams::default()).tree().stats();
+        let params = KdParams {
+            build: KdBuild::binned(32),
+            ..KdParams::default()
+        };
+        let binned = KdTree::build(&tris, &params).tree().stats();
+        // Binning only moves planes near the root: the SAH cost stays within a few percent.
+        assert!(
+            binned.sah_cost < exact.sah_cost * 1.1,
+            "{binned:?} vs {exact:?}"
+        );
+        assert!(
+            binned.sah_cost >= exact.sah_cost * 0.9,
+            "{binned:?} vs {exact:?}"
+        );
+        assert!(binned.nodes > 1000);
     }
 }

@@ -7,6 +7,7 @@
 //!
 //! It must not know spheres or triangles by name, nor shading, scenes or files.
 
+mod binned;
 mod brute;
 mod bsp;
 mod counter;
@@ -19,7 +20,7 @@ pub use brute::BruteForce;
 pub use bsp::{BspParams, BspTree};
 pub use counter::{Counter, NoCount, RayCounts};
 pub use geometry::{Aabb, Hit, Ray, Real};
-pub use kd::{AxisCost, KdParams, KdTree, SahCost};
+pub use kd::{AxisCost, KdBuild, KdParams, KdTree, SahCost};
 pub use set::PrimitiveSet;
 pub use tree::{default_max_depth, Node, Tree, TreeStats, MAX_TREE_DEPTH};
 

@@ -3,7 +3,7 @@
 //! triangles, primitives lying exactly in candidate planes, axis-parallel rays and rays lying in
 //! split planes.
 
-use accel::{Accel, AccelKind, AccelParams, BspParams, KdParams, PrimitiveSet};
+use accel::{Accel, AccelKind, AccelParams, BspParams, KdBuild, KdParams, PrimitiveSet};
 use geometry::{Aabb, Hit, Primitive, Ray, Real, Sphere, Triangle, Vec3};
 use proptest::prelude::*;
 
@@ -123,14 +123,27 @@ fn accels(s: &Mixed) -> Vec<Accel> {
             c_t: 1.0,
             c_i: 2.0,
             empty_bonus: 0.5,
-            max_depth: None,
+            ..KdParams::default()
         },
+    };
+    // Binned all the way down to 4 primitives, with few bins: planes off the primitives'
+    // boundaries, through them, and anywhere in between.
+    let binned = AccelParams {
+        kd: KdParams {
+            build: KdBuild::Binned {
+                bins: 5,
+                exact_below: 4,
+            },
+            ..KdParams::default()
+        },
+        ..AccelParams::default()
     };
     vec![
         Accel::build(AccelKind::Bsp, s),
         Accel::build(AccelKind::Kd, s),
         Accel::build_with(AccelKind::Bsp, s, &small),
         Accel::build_with(AccelKind::Kd, s, &small),
+        Accel::build_with(AccelKind::Kd, s, &binned),
     ]
 }
 

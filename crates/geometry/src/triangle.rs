@@ -134,12 +134,23 @@ fn widen_by_ulps(b: Aabb) -> Aabb {
 pub fn clip_polygon_bounds(poly: &[Vec3], cell: &Aabb) -> Option<Aabb> {
     // A triangle clipped by 6 planes has at most 9 vertices.
     const CAP: usize = 16;
-    let mut cur = [Vec3::ZERO; CAP];
+    let mut buf = [[Vec3::ZERO; CAP]; 2];
     let mut n = poly.len().min(CAP);
-    cur[..n].copy_from_slice(&poly[..n]);
-    let mut next = [Vec3::ZERO; CAP];
+    buf[0][..n].copy_from_slice(&poly[..n]);
+    let mut cur = 0;
+    let extent = Aabb::from_points(poly[..n].iter().copied());
     for axis in 0..3 {
         for (bound, keep_below) in [(cell.min[axis], false), (cell.max[axis], true)] {
+            // A plane that does not cut the polygon's bounds leaves it whole (the common case
+            // in a kd build: a straddler crosses one or two of its cell's planes).
+            let whole = if keep_below {
+                extent.max[axis] <= bound
+            } else {
+                extent.min[axis] >= bound
+            };
+            if whole {
+                continue;
+            }
             let inside = |p: Vec3| {
                 if keep_below {
                     p[axis] <= bound
@@ -147,31 +158,39 @@ pub fn clip_polygon_bounds(poly: &[Vec3], cell: &Aabb) -> Option<Aabb> {
                     p[axis] >= bound
                 }
             };
+            let (src, dst) = if cur == 0 {
+                let (a, b) = buf.split_at_mut(1);
+                (&a[0], &mut b[0])
+            } else {
+                let (a, b) = buf.split_at_mut(1);
+                (&b[0], &mut a[0])
+            };
             let mut m = 0;
-            for i in 0..n {
-                let p = cur[i];
-                let q = cur[(i + 1) % n];
-                let (pin, qin) = (inside(p), inside(q));
-                if pin && m < CAP {
-                    next[m] = p;
-                    m += 1;
-                }
+            let mut p = src[n - 1];
+            let mut pin = inside(p);
+            for &q in &src[..n] {
+                let qin = inside(q);
                 if pin != qin && m < CAP {
                     let s = (bound - p[axis]) / (q[axis] - p[axis]);
                     let mut x = p + (q - p) * s;
                     x[axis] = bound;
-                    next[m] = x;
+                    dst[m] = x;
                     m += 1;
                 }
+                if qin && m < CAP {
+                    dst[m] = q;
+                    m += 1;
+                }
+                (p, pin) = (q, qin);
             }
             n = m;
             if n == 0 {
                 return None;
             }
-            std::mem::swap(&mut cur, &mut next);
+            cur = 1 - cur;
         }
     }
-    Some(Aabb::from_points(cur[..n].iter().copied()))
+    Some(Aabb::from_points(buf[cur][..n].iter().copied()))
 }
 
 impl Primitive for Triangle {

@@ -74,6 +74,11 @@ struct Args {
     /// paper's cost).
     #[arg(long, default_value_t = accel::KdParams::default().empty_bonus, value_parser = parse_bonus)]
     empty_bonus: f32,
+    /// kd-tree build: "exact" (every primitive boundary a candidate, O(N log N)) or
+    /// "binned[:BINS]" (SAH at BINS-1 planes per axis above 64 primitives: faster build,
+    /// slightly worse tree; the picture is the same).
+    #[arg(long, default_value = "exact")]
+    kd_build: accel::KdBuild,
     /// Image width [default: the scene's, else 1024; with --height only, the scene's aspect].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SIZE as i64))]
     width: Option<u32>,
@@ -229,6 +234,7 @@ impl Args {
                 c_i: self.ci,
                 empty_bonus: self.empty_bonus,
                 max_depth: self.max_depth,
+                build: self.kd_build,
             },
         }
     }

@@ -1,0 +1,154 @@
+//! Binned SAH for the large nodes of the kd build (Wald, "On fast construction of SAH-based
+//! bounding volume hierarchies", 2007; Shevtsov, Soupikov and Kapustin, "Highly parallel fast
+//! kd-tree construction for interactive ray tracing of dynamic scenes", 2007).
+//!
+//! A node with many primitives counts the minima and maxima of its primitives' clipped bounds
+//! into a fixed number of bins per axis and evaluates the SAH at the bin boundaries only: O(N)
+//! per node instead of a sweep over sorted events. Nodes of at most [`EXACT_BELOW`] primitives
+//! switch to the exact sweep of `kd.rs`, where the candidates matter most.
+
+use crate::kd::{Builder, Pending, SplitChoice};
+use crate::tree::{split_cell, Node, Subtree};
+use crate::PrimitiveSet;
+use geometry::Aabb;
+
+/// By default, nodes with at most this many primitives are built with the exact sweep.
+pub const EXACT_BELOW: usize = 64;
+
+/// The binning of one build.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Binning {
+    pub bins: usize,
+    pub exact_below: usize,
+}
+
+/// Nodes with more primitives than this build their children in parallel.
+const PARALLEL_MIN_PRIMS: usize = 4096;
+
+type Items = Vec<(u32, Aabb)>;
+
+/// Builds the subtree of `cell` holding `items` (ascending indices with clipped bounds).
+pub(crate) fn node<S: PrimitiveSet + ?Sized>(
+    b: &Builder<'_, S>,
+    how: &Binning,
+    items: Items,
+    cell: Aabb,
+    depth: u32,
+    out: &mut Subtree,
+) {
+    if items.len() <= how.exact_below {
+        b.node(Pending::from_items(cell, &items, depth), out);
+        return;
+    }
+    let Some(split) = choose(b, how.bins, &items, &cell, depth) else {
+        out.push_leaf(items.into_iter().map(|(i, _)| i));
+        return;
+    };
+    let (k, s) = (split.axis, split.pos);
+    let (left_cell, right_cell) = split_cell(&cell, k, s);
+    let (left, right) = partition(b, items, k, s, &left_cell, &right_cell);
+    let at = out.nodes.len();
+    out.nodes.push(Node::leaf(0, 0));
+    if left.len() + right.len() > PARALLEL_MIN_PRIMS {
+        let sub = |items, cell| {
+            let mut o = Subtree::default();
+            node(b, how, items, cell, depth + 1, &mut o);
+            o
+        };
+        let (l, r) = rayon::join(|| sub(left, left_cell), || sub(right, right_cell));
+        out.append(l);
+        let right_index = out.nodes.len() as u32;
+        out.append(r);
+        out.nodes[at] = Node::inner(k, s, right_index);
+    } else {
+        node(b, how, left, left_cell, depth + 1, out);
+        let right_index = out.nodes.len() as u32;
+        node(b, how, right, right_cell, depth + 1, out);
+        out.nodes[at] = Node::inner(k, s, right_index);
+    }
+}
+
+/// The cheapest bin boundary over the three axes, or `None` for a leaf.
+fn choose<S: PrimitiveSet + ?Sized>(
+    b: &Builder<'_, S>,
+    bins: usize,
+    items: &[(u32, Aabb)],
+    cell: &Aabb,
+    depth: u32,
+) -> Option<SplitChoice> {
+    let n = items.len();
+    if depth >= b.max_depth || !(cell.surface_area() > 0.0) {
+        return None;
+    }
+    let mut best = None;
+    let mut starts = vec![0u32; bins];
+    let mut ends = vec![0u32; bins];
+    for k in 0..3 {
+        let (lo, hi) = (cell.min[k], cell.max[k]);
+        if !(hi > lo) {
+            continue;
+        }
+        starts.fill(0);
+        ends.fill(0);
+        let scale = bins as f32 / (hi - lo);
+        let bin = |x: f32| (((x - lo) * scale) as usize).min(bins - 1);
+        for (_, bx) in items {
+            starts[bin(bx.min[k])] += 1;
+            ends[bin(bx.max[k])] += 1;
+        }
+        let axis = b.cost.axis(cell, k);
+        // Plane j lies between bins j-1 and j: left holds what starts below it, right what
+        // ends at or above it (an estimate; the partition decides exactly).
+        let (mut n_l, mut n_r) = (0usize, n);
+        for j in 1..bins {
+            n_l += starts[j - 1] as usize;
+            n_r -= ends[j - 1] as usize;
+            let pos = lo + (hi - lo) * (j as f32 / bins as f32);
+            if pos <= lo || pos >= hi {
+                continue;
+            }
+            let cost = axis.split(pos, n_l, n_r);
+            SplitChoice::offer(
+                &mut best,
+                SplitChoice {
+                    cost,
+                    axis: k,
+                    pos,
+                    planar_left: true,
+                },
+            );
+        }
+    }
+    best.filter(|c| c.cost < b.cost.leaf(n))
+}
+
+/// Sends each primitive to the children its bounds reach into; straddlers are clipped again.
+fn partition<S: PrimitiveSet + ?Sized>(
+    b: &Builder<'_, S>,
+    items: Items,
+    k: usize,
+    s: f32,
+    left_cell: &Aabb,
+    right_cell: &Aabb,
+) -> (Items, Items) {
+    let (mut left, mut right) = (Vec::new(), Vec::new());
+    for (i, bx) in items {
+        let (lo, hi) = (bx.min[k], bx.max[k]);
+        if hi <= s {
+            // Below the plane, or lying in it (planar primitives go left).
+            left.push((i, bx));
+        } else if lo >= s {
+            right.push((i, bx));
+        } else {
+            let l = b.prims.clipped_bounds(i, left_cell);
+            if !l.is_empty() {
+                left.push((i, l));
+            }
+            let r = b.prims.clipped_bounds(i, right_cell);
+            if !r.is_empty() {
+                right.push((i, r));
+            }
+        }
+    }
+    (left, right)
+}
