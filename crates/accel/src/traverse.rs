@@ -24,6 +24,7 @@
 use crate::tree::{Tree, MAX_TREE_DEPTH};
 use crate::{Counter, PrimitiveSet};
 use geometry::{Aabb, Hit, Ray, Real, Vec3};
+use std::cell::RefCell;
 
 /// Relative rounding tolerance of coordinates and distances (16 f32 ulps).
 const REL_TOL: Real = 1.0 / (1 << 20) as Real;
@@ -234,6 +235,12 @@ impl LeafVisitor for AnyHit {
     }
 }
 
+thread_local! {
+    /// The traversal stack of this thread: filled once, reused by every ray (a fresh array per
+    /// ray cost a 2 KiB memset, 6 % of a render).
+    static STACK: RefCell<[Frame; STACK_SIZE]> = const { RefCell::new([EMPTY_FRAME; STACK_SIZE]) };
+}
+
 /// TA_rec^B over `tree`, calling `visitor` on the leaves the ray passes, near to far.
 fn walk<S, C, V>(tree: &Tree, prims: &S, ray: &Ray, t_max: Real, visitor: &mut V, c: &mut C)
 where
@@ -242,11 +249,42 @@ where
     V: LeafVisitor,
 {
     let frame = RayFrame::new(tree, ray);
-    let Some((mut entry, mut exit)) = frame.root_interval(tree, t_max) else {
+    let Some((entry, exit)) = frame.root_interval(tree, t_max) else {
         return;
     };
+    // A visitor never starts another walk, so the borrow is never taken twice; if it ever
+    // were, the fallback is a fresh stack, not a panic.
+    STACK.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut stack) => walk_from(
+            tree, prims, ray, &frame, entry, exit, visitor, c, &mut stack,
+        ),
+        Err(_) => {
+            let mut stack = [EMPTY_FRAME; STACK_SIZE];
+            walk_from(
+                tree, prims, ray, &frame, entry, exit, visitor, c, &mut stack,
+            )
+        }
+    });
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn walk_from<S, C, V>(
+    tree: &Tree,
+    prims: &S,
+    ray: &Ray,
+    frame: &RayFrame,
+    mut entry: RayPoint,
+    mut exit: RayPoint,
+    visitor: &mut V,
+    c: &mut C,
+    stack: &mut [Frame; STACK_SIZE],
+) where
+    S: PrimitiveSet + ?Sized,
+    C: Counter,
+    V: LeafVisitor,
+{
     let nodes = &tree.nodes[..];
-    let mut stack = [EMPTY_FRAME; STACK_SIZE];
     let mut top = 0usize;
     let mut node_index = 0u32;
     loop {
@@ -304,7 +342,7 @@ where
             }
             top -= 1;
             let f = stack[top];
-            if visitor.wants(f.entry.t, &frame) {
+            if visitor.wants(f.entry.t, frame) {
                 node_index = f.node;
                 entry = f.entry;
                 exit = f.exit;
