@@ -79,6 +79,10 @@ pub struct Args {
     /// Output directory [default: target/bench in the workspace root].
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Measure nothing: print the Markdown of a saved run's JSON and write it beside it (same
+    /// name, .md).
+    #[arg(long, value_name = "FILE.json", conflicts_with_all = ["quick", "scenes", "accels", "repeats", "size", "none_every", "threads", "out"])]
+    from_json: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -217,6 +221,9 @@ impl Config {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    if let Some(path) = &args.from_json {
+        return reprint(path);
+    }
     let config = Config::from_args(args)?;
     if cfg!(debug_assertions) {
         eprintln!("warning: a debug build: run `cargo xtask bench` (release) for real figures");
@@ -248,6 +255,20 @@ pub fn run(args: &Args) -> Result<()> {
         json_path.display(),
         report.bench_s
     );
+    Ok(())
+}
+
+/// Prints and writes the Markdown of the report saved in `path`.
+fn reprint(path: &Path) -> Result<()> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let report: Report = serde_json::from_str(&text)
+        .with_context(|| format!("{} is not a bench report", path.display()))?;
+    let md = report.markdown();
+    println!("{md}");
+    let md_path = path.with_extension("md");
+    std::fs::write(&md_path, &md).with_context(|| format!("cannot write {}", md_path.display()))?;
+    println!("wrote {}", md_path.display());
     Ok(())
 }
 
@@ -283,6 +304,8 @@ pub fn measure(config: &Config) -> Result<Report> {
     let start = Instant::now();
     let threads = rayon::current_num_threads() as u32;
     let load_before = load_average();
+    // What is checked out when the runs start (the binary was built from it, or earlier).
+    let git_commit = git_commit();
     let settings = Settings {
         max_depth: config.depth,
         ..Settings::default()
@@ -568,7 +591,7 @@ pub fn measure(config: &Config) -> Result<Report> {
             date: utc_now(),
             load_before,
             load_after: load_average(),
-            git_commit: git_commit(),
+            git_commit,
             debug_build: cfg!(debug_assertions),
         },
         scenes,
@@ -877,6 +900,8 @@ mod tests {
             }
         }
         let md = report.markdown();
+        let back: Report = serde_json::from_value(v.clone()).expect("the JSON reads back");
+        assert_eq!(back.markdown(), md);
         assert!(md.contains("| balls(1) | sahara |"), "{md}");
         assert!(md.contains(" est."), "{md}");
         // Reduced scenes are not set beside the paper's figures.

@@ -1,6 +1,6 @@
 //! What the bench measured, as JSON records and as Markdown beside the paper's Table 2.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 
 /// The paper's Table 2 (seconds; a 2006-era single machine, 1024x1024, reflections to the third
@@ -57,7 +57,7 @@ pub fn paper_row(scene: &str) -> Option<&'static PaperRow> {
 }
 
 /// Median, minimum and maximum of repeated measurements.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Spread {
     pub median: f64,
     pub min: f64,
@@ -84,7 +84,7 @@ impl Spread {
     }
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Rays {
     pub primary: u64,
     pub shadow: u64,
@@ -104,7 +104,7 @@ impl From<sahara::shade::ByKind> for Rays {
 }
 
 /// The shape of a BSP or kd-tree (zeros for brute force).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct TreeFigures {
     pub nodes: u64,
     pub leaves: u64,
@@ -130,7 +130,7 @@ impl From<sahara::accel::TreeStats> for TreeFigures {
 }
 
 /// One (scene, accelerator) cell of Table 2 and its figures.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Record {
     pub scene: String,
     pub accel: String,
@@ -169,7 +169,7 @@ pub struct Record {
 }
 
 /// A scene as benchmarked.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SceneInfo {
     pub name: String,
     /// The `sahara::spd` call that made it, e.g. `tree(11)`.
@@ -184,30 +184,34 @@ pub struct SceneInfo {
     pub generate_s: f64,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Machine {
     /// Worker threads of the rayon pool the bench ran on.
     pub threads: u32,
     /// `std::thread::available_parallelism`.
     pub cores: u32,
     pub cpu: String,
-    /// UTC, ISO 8601.
+    /// UTC, when the runs ended.
     pub date: String,
     /// `/proc/loadavg` (1, 5, 15 min) before and after the runs.
     pub load_before: [f64; 3],
     pub load_after: [f64; 3],
+    /// `git rev-parse --short HEAD` when the runs started (`+dirty`: tracked files changed).
     pub git_commit: String,
     /// A debug build's times mean nothing; `cargo xtask` builds in release.
     pub debug_build: bool,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Report {
     /// `full`, `quick` or `custom`.
     pub mode: String,
     pub machine: Machine,
     pub scenes: Vec<SceneInfo>,
     pub records: Vec<Record>,
+    /// The paper's Table 2, for reference (not read back: the Markdown takes it from
+    /// [`PAPER_TABLE2`]).
+    #[serde(skip_deserializing)]
     pub paper: Vec<PaperRow>,
     /// How the figures were obtained and what was verified.
     pub notes: Vec<String>,
@@ -231,6 +235,15 @@ pub fn secs(s: f64) -> String {
         format!("{s:.3}")
     } else {
         format!("{s:.1e}")
+    }
+}
+
+/// [`secs`] without the hours and minutes.
+pub fn short_secs(s: f64) -> String {
+    let t = secs(s);
+    match t.split_once(' ') {
+        Some((n, _)) => n.to_string(),
+        None => t,
     }
 }
 
@@ -375,8 +388,14 @@ impl Report {
             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
         );
         for r in &self.records {
-            let spread =
-                |x: &Spread| format!("{} ({}–{})", secs(x.median), secs(x.min), secs(x.max));
+            let spread = |x: &Spread| {
+                format!(
+                    "{} ({}–{})",
+                    short_secs(x.median),
+                    short_secs(x.min),
+                    short_secs(x.max)
+                )
+            };
             let tree = |v: u64| {
                 if r.accel == "none" {
                     "–".to_string()
@@ -432,6 +451,8 @@ mod tests {
         assert_eq!(Spread::of(&[4.0, 1.0]).median, 2.5);
         assert_eq!(secs(49_560.0), "49560 (13 h 46 min)");
         assert_eq!(secs(4.584), "4.58");
+        assert_eq!(short_secs(49_560.0), "49560");
+        assert_eq!(short_secs(0.5), "0.500");
         assert_eq!(secs(0.0123), "0.012");
         assert_eq!(speedup(4.58, 0.5), "9.16x");
         assert_eq!(sig3(0.0027073), "0.00271");
