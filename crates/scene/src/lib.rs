@@ -18,6 +18,8 @@ use glam::Vec3;
 
 mod error;
 mod files;
+#[cfg(test)]
+mod fuzz;
 pub mod gltf;
 mod meshes;
 pub mod nff;

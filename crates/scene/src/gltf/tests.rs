@@ -696,32 +696,8 @@ const REPLACEMENTS: &[&str] = &[
 ];
 
 fn mutate(base: &str, ops: &[(u8, usize, usize)], cut: Option<usize>) -> String {
-    let mut tokens: Vec<&str> = base
-        .split_inclusive([',', ':', '{', '}', '[', ']'])
-        .collect();
-    for &(op, at, with) in ops {
-        if tokens.is_empty() {
-            break;
-        }
-        let i = at % tokens.len();
-        let r = REPLACEMENTS[with % REPLACEMENTS.len()];
-        match op % 3 {
-            0 => {
-                tokens.remove(i);
-            }
-            1 => tokens[i] = r,
-            _ => tokens.insert(i, r),
-        }
-    }
-    let mut text: String = tokens.concat();
-    if let Some(cut) = cut {
-        let mut cut = cut % (text.len() + 1);
-        while !text.is_char_boundary(cut) {
-            cut -= 1;
-        }
-        text.truncate(cut);
-    }
-    text
+    let separators = [',', ':', '{', '}', '[', ']'];
+    crate::fuzz::mutate(base, &separators, REPLACEMENTS, "", ops, cut)
 }
 
 /// A valid document with every feature and its buffer in a data URI.
