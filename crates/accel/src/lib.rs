@@ -116,6 +116,13 @@ impl Accel {
         }
     }
 
+    /// Bytes the accelerator keeps beyond the primitives: 8 per node, 4 per leaf reference.
+    pub fn memory_bytes(&self) -> usize {
+        self.tree().map_or(0, |t| {
+            std::mem::size_of_val(t.nodes()) + std::mem::size_of_val(t.prim_indices())
+        })
+    }
+
     /// Node and leaf figures of the tree (all zero for brute force).
     pub fn stats(&self) -> TreeStats {
         self.tree().map(Tree::stats).unwrap_or_default()

@@ -26,7 +26,7 @@ use glam::Vec3;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use output::Format;
 use shade::{Camera, Control, Settings, World};
-use stats::{AccelSection, RenderSection, SceneSection, StatsFile};
+use stats::{AccelSection, MemorySection, RenderSection, SceneSection, StatsFile};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -296,6 +296,16 @@ fn load_message(e: &scene::LoadError) -> String {
     msg.replace(['\r', '\n'], " ")
 }
 
+/// Memory of primitives, shading data and tree.
+fn memory(world: &World, accel: &Accel) -> MemorySection {
+    MemorySection::new(
+        accel::PrimitiveSet::len(world),
+        world.primitive_bytes(),
+        world.shading_bytes(),
+        accel.memory_bytes(),
+    )
+}
+
 /// The accelerator's structure figures for the stats file (none for brute force).
 fn tree_figures(accel: &Accel) -> serde_json::Map<String, serde_json::Value> {
     let mut m = serde_json::Map::new();
@@ -483,6 +493,7 @@ fn run(args: &Args) -> Result<(), Failure> {
                 extra: tree_figures(&accel),
             },
             render: RenderSection::new(render_s, width, height, &rendered.stats),
+            memory: memory(&world, &accel),
         };
         let f = (|| -> anyhow::Result<AtomicFile> {
             let text = serde_json::to_string_pretty(&doc).context("cannot encode statistics")?;
@@ -525,10 +536,13 @@ fn run(args: &Args) -> Result<(), Failure> {
             }
             None => String::new(),
         };
+        let mem = memory(&world, &accel);
         eprintln!(
-            "accel {}{shape}: built in {:.3} s",
+            "accel {}{shape}: built in {:.3} s; memory {:.1} MB, {:.1} bytes per primitive",
             accel.kind().name(),
-            build_s
+            build_s,
+            (mem.primitive_bytes + mem.shading_bytes + mem.accel_bytes) as f64 / 1e6,
+            mem.bytes_per_primitive
         );
         eprintln!(
             "render {width}x{height}, depth {}, {} threads: {:.3} s",

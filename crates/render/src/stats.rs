@@ -2,7 +2,8 @@
 //!
 //! Shape: `{"scene": {"triangles", "spheres", "lights"}, "accel": {"kind", "build_seconds", ...},
 //! "render": {"seconds", "width", "height", "rays": {"primary", "shadow", "reflection"},
-//! "hits": {...}, "traversal_steps", "intersection_tests"}}`. The accel section takes any
+//! "hits": {...}, "traversal_steps", "intersection_tests"}, "memory": {"primitive_bytes",
+//! "shading_bytes", "accel_bytes", "bytes_per_primitive"}}`. The accel section takes any
 //! further keys (tree structure figures) through [`AccelSection::extra`].
 
 use serde::Serialize;
@@ -14,6 +15,37 @@ pub struct StatsFile {
     pub scene: SceneSection,
     pub accel: AccelSection,
     pub render: RenderSection,
+    pub memory: MemorySection,
+}
+
+/// What the scene costs in memory, per part and per primitive (image and stacks excluded).
+#[derive(Debug, Serialize)]
+pub struct MemorySection {
+    /// Triangles (36 bytes) and spheres (16 bytes).
+    pub primitive_bytes: u64,
+    /// Material ids and smooth-triangle normals.
+    pub shading_bytes: u64,
+    /// Tree nodes (8 bytes) and leaf references (4 bytes).
+    pub accel_bytes: u64,
+    /// All three over the number of primitives.
+    pub bytes_per_primitive: f64,
+}
+
+impl MemorySection {
+    pub fn new(
+        primitives: usize,
+        primitive_bytes: usize,
+        shading_bytes: usize,
+        accel_bytes: usize,
+    ) -> Self {
+        let total = primitive_bytes + shading_bytes + accel_bytes;
+        MemorySection {
+            primitive_bytes: primitive_bytes as u64,
+            shading_bytes: shading_bytes as u64,
+            accel_bytes: accel_bytes as u64,
+            bytes_per_primitive: total as f64 / primitives.max(1) as f64,
+        }
+    }
 }
 
 #[derive(Debug, Serialize)]
@@ -95,15 +127,18 @@ mod tests {
                 extra,
             },
             render: RenderSection::new(1.5, 4, 2, &RenderStats::default()),
+            memory: MemorySection::new(5, 2 * 36 + 3 * 16, 10, 30),
         };
         let v = serde_json::to_value(&f).unwrap();
+        assert_eq!(v["memory"]["primitive_bytes"], 120);
+        assert_eq!(v["memory"]["bytes_per_primitive"], 32.0);
         assert_eq!(v["scene"]["spheres"], 3);
         assert_eq!(v["accel"]["kind"], "none");
         assert_eq!(v["accel"]["nodes"], 7);
         assert_eq!(v["render"]["width"], 4);
         assert_eq!(v["render"]["rays"]["reflection"], 0);
         assert_eq!(v["render"]["intersection_tests"], 0);
-        assert_eq!(v.as_object().unwrap().len(), 3);
+        assert_eq!(v.as_object().unwrap().len(), 4);
         assert_eq!(v["render"].as_object().unwrap().len(), 7);
     }
 }

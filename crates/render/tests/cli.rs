@@ -486,3 +486,49 @@ fn ctrl_c_stops_the_render_with_130_and_leaves_the_previous_files() {
         "no temporary files"
     );
 }
+
+#[test]
+fn stats_report_memory_per_primitive_and_only_what_the_scene_has() {
+    let d = scratch("memory");
+    let out = d.join("out.png");
+    let memory = |scene: &Path, accel: &str| {
+        let stats = d.join("m.json");
+        let o = render(&[
+            os(scene),
+            os("-o"),
+            os(&out),
+            os("--quiet"),
+            os("--width"),
+            os("16"),
+            os("--height"),
+            os("16"),
+            os("--accel"),
+            os(accel),
+            os("--stats"),
+            os(&stats),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "stderr: {}", stderr(&o));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+        v["memory"].clone()
+    };
+    // The example: 4 triangles (36 bytes each) and 4 spheres (16 bytes each).
+    let none = memory(&example(), "none");
+    assert_eq!(none["primitive_bytes"], 4 * 36 + 4 * 16);
+    assert_eq!(none["accel_bytes"], 0);
+    let kd = memory(&example(), "kd");
+    assert!(kd["accel_bytes"].as_u64().unwrap() >= 8, "{kd}");
+    // Spheres only: no byte of triangle storage.
+    let balls = d.join("balls.nff");
+    let mut text = String::from(
+        "v\nfrom 0 0 -10\nat 0 0 0\nup 0 1 0\nangle 40\nhither 1\nresolution 16 16\nl 0 5 -5\n",
+    );
+    for i in 0..10 {
+        text.push_str(&format!("s {} 0 0 0.4\n", i as f32 - 4.5));
+    }
+    std::fs::write(&balls, text).unwrap();
+    let m = memory(&balls, "kd");
+    assert_eq!(m["primitive_bytes"], 10 * 16);
+    let per = m["bytes_per_primitive"].as_f64().unwrap();
+    assert!(per > 16.0 && per < 200.0, "{m}");
+}

@@ -326,6 +326,13 @@ impl World {
         self.smooth_normals.len()
     }
 
+    /// Bytes of the primitives themselves: 36 per triangle, 16 per sphere, nothing for a kind
+    /// the scene does not have.
+    pub fn primitive_bytes(&self) -> usize {
+        std::mem::size_of_val(self.triangles.as_slice())
+            + std::mem::size_of_val(self.spheres.as_slice())
+    }
+
     /// Bytes of shading data (materials and normals) the world keeps beyond the primitives.
     pub fn shading_bytes(&self) -> usize {
         self.len() * self.material_ids.bytes_per_primitive()
