@@ -8,7 +8,7 @@
 //! switch to the exact sweep of `kd.rs`, where the candidates matter most.
 
 use crate::kd::{Builder, Pending, SplitChoice};
-use crate::tree::{split_cell, Node, Subtree};
+use crate::tree::{split_cell, Subtree, PARALLEL_MIN_PRIMS};
 use crate::PrimitiveSet;
 use geometry::Aabb;
 
@@ -21,9 +21,6 @@ pub(crate) struct Binning {
     pub bins: usize,
     pub exact_below: usize,
 }
-
-/// Nodes with more primitives than this build their children in parallel.
-const PARALLEL_MIN_PRIMS: usize = 4096;
 
 type Items = Vec<(u32, Aabb)>;
 
@@ -47,25 +44,14 @@ pub(crate) fn node<S: PrimitiveSet + ?Sized>(
     let (k, s) = (split.axis, split.pos);
     let (left_cell, right_cell) = split_cell(&cell, k, s);
     let (left, right) = partition(b, items, k, s, &left_cell, &right_cell);
-    let at = out.nodes.len();
-    out.nodes.push(Node::leaf(0, 0));
-    if left.len() + right.len() > PARALLEL_MIN_PRIMS {
-        let sub = |items, cell| {
-            let mut o = Subtree::default();
-            node(b, how, items, cell, depth + 1, &mut o);
-            o
-        };
-        let (l, r) = rayon::join(|| sub(left, left_cell), || sub(right, right_cell));
-        out.append(l);
-        let right_index = out.nodes.len() as u32;
-        out.append(r);
-        out.nodes[at] = Node::inner(k, s, right_index);
-    } else {
-        node(b, how, left, left_cell, depth + 1, out);
-        let right_index = out.nodes.len() as u32;
-        node(b, how, right, right_cell, depth + 1, out);
-        out.nodes[at] = Node::inner(k, s, right_index);
-    }
+    let parallel = left.len() + right.len() > PARALLEL_MIN_PRIMS;
+    out.push_inner(
+        k,
+        s,
+        parallel,
+        |o| node(b, how, left, left_cell, depth + 1, o),
+        |o| node(b, how, right, right_cell, depth + 1, o),
+    );
 }
 
 /// The cheapest bin boundary over the three axes, or `None` for a leaf.

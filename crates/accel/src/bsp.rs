@@ -4,12 +4,11 @@
 //! cell) reach across the plane goes to both halves; recursion stops at a minimum number of
 //! primitives or at a maximum depth.
 
-use crate::tree::{default_max_depth, set_bounds, split_cell, Node, Subtree, Tree, MAX_TREE_DEPTH};
+use crate::tree::{
+    bounded_items, default_max_depth, split_cell, Subtree, Tree, MAX_TREE_DEPTH, PARALLEL_MIN_PRIMS,
+};
 use crate::PrimitiveSet;
 use geometry::Aabb;
-
-/// Nodes with more primitives than this build their children in parallel.
-const PARALLEL_MIN_PRIMS: usize = 4096;
 
 /// A split whose halves hold more than this many times the node's primitives is not made.
 const MAX_GROWTH: f64 = 1.8;
@@ -49,11 +48,7 @@ pub struct BspTree {
 impl BspTree {
     /// Builds the tree; primitives with empty or NaN bounds are left out (they are never hit).
     pub fn build<S: PrimitiveSet + ?Sized>(prims: &S, params: &BspParams) -> Self {
-        let items: Items = (0..prims.len() as u32)
-            .map(|i| (i, prims.bounds(i)))
-            .filter(|(_, b)| !b.is_empty())
-            .collect();
-        let bounds = set_bounds(prims);
+        let (items, bounds) = bounded_items(prims);
         let max_depth = params
             .max_depth
             .unwrap_or_else(|| default_max_depth(items.len()))
@@ -100,29 +95,14 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
             out.push_leaf(items.into_iter().map(|(i, _)| i));
             return;
         }
-        let at = out.nodes.len();
-        out.nodes.push(Node::leaf(0, 0));
-        if left.len() + right.len() > PARALLEL_MIN_PRIMS {
-            let (l, r) = rayon::join(
-                || self.subtree(left, left_cell, depth + 1),
-                || self.subtree(right, right_cell, depth + 1),
-            );
-            out.append(l);
-            let right_index = out.nodes.len() as u32;
-            out.append(r);
-            out.nodes[at] = Node::inner(k, split, right_index);
-        } else {
-            self.node(left, left_cell, depth + 1, out);
-            let right_index = out.nodes.len() as u32;
-            self.node(right, right_cell, depth + 1, out);
-            out.nodes[at] = Node::inner(k, split, right_index);
-        }
-    }
-
-    fn subtree(&self, items: Items, cell: Aabb, depth: u32) -> Subtree {
-        let mut out = Subtree::default();
-        self.node(items, cell, depth, &mut out);
-        out
+        let parallel = left.len() + right.len() > PARALLEL_MIN_PRIMS;
+        out.push_inner(
+            k,
+            split,
+            parallel,
+            |o| self.node(left, left_cell, depth + 1, o),
+            |o| self.node(right, right_cell, depth + 1, o),
+        );
     }
 
     /// Sends each primitive to the halves its clipped bounds reach into; straddlers are clipped

@@ -8,13 +8,12 @@
 //! the children's lists. Only primitives that straddle the plane are clipped again; their few
 //! new events are sorted and merged in, so no list is ever re-sorted.
 
-use crate::tree::{default_max_depth, set_bounds, split_cell, Node, Subtree, Tree, MAX_TREE_DEPTH};
+use crate::tree::{
+    bounded_items, default_max_depth, split_cell, Subtree, Tree, MAX_TREE_DEPTH, PARALLEL_MIN_PRIMS,
+};
 use crate::PrimitiveSet;
 use geometry::{Aabb, Real};
 use rayon::prelude::*;
-
-/// Nodes with more primitives than this build their children in parallel.
-const PARALLEL_MIN_PRIMS: usize = 4096;
 
 /// Options of the kd-tree build.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -370,11 +369,7 @@ pub(crate) fn build_subtree<S: PrimitiveSet + ?Sized>(
     prims: &S,
     params: &KdParams,
 ) -> (Subtree, Aabb) {
-    let bounds = set_bounds(prims);
-    let items: Vec<(u32, Aabb)> = (0..prims.len() as u32)
-        .map(|i| (i, prims.bounds(i)))
-        .filter(|(_, b)| !b.is_empty())
-        .collect();
+    let (items, bounds) = bounded_items(prims);
     let builder = Builder {
         prims,
         cost: SahCost::new(params),
@@ -430,26 +425,14 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
             return;
         };
         let (left, right) = self.split(node, &split);
-        let at = out.nodes.len();
-        out.nodes.push(Node::leaf(0, 0));
-        if left.prims.len() + right.prims.len() > PARALLEL_MIN_PRIMS {
-            let (l, r) = rayon::join(|| self.subtree(left), || self.subtree(right));
-            out.append(l);
-            let right_index = out.nodes.len() as u32;
-            out.append(r);
-            out.nodes[at] = Node::inner(split.axis, split.pos, right_index);
-        } else {
-            self.node(left, out);
-            let right_index = out.nodes.len() as u32;
-            self.node(right, out);
-            out.nodes[at] = Node::inner(split.axis, split.pos, right_index);
-        }
-    }
-
-    fn subtree(&self, node: Pending) -> Subtree {
-        let mut out = Subtree::default();
-        self.node(node, &mut out);
-        out
+        let parallel = left.prims.len() + right.prims.len() > PARALLEL_MIN_PRIMS;
+        out.push_inner(
+            split.axis,
+            split.pos,
+            parallel,
+            |o| self.node(left, o),
+            |o| self.node(right, o),
+        );
     }
 
     /// The cheapest plane, or `None` when the node should be a leaf.
@@ -508,11 +491,13 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
                 }
             }
         }
+        // Primitives on one side only: their events are copied, at most two per axis.
+        let only = [Side::Left, Side::Right].map(|w| side.iter().filter(|&&s| s == w).count());
         let split_axis = |(events, (mut fresh_l, mut fresh_r)): AxisLists| {
             sort_events(&mut fresh_l);
             sort_events(&mut fresh_r);
             let maps = [&to_left[..], &to_right[..]];
-            split_events_in_order(&events, &side, maps, [&fresh_l, &fresh_r])
+            split_events_in_order(&events, &side, maps, only, [&fresh_l, &fresh_r])
         };
         let lists = node
             .events
@@ -584,14 +569,11 @@ fn split_events_in_order(
     parent: &[Event],
     side: &[Side],
     maps: [&[u32]; 2],
+    only: [usize; 2],
     fresh: [&[Event]; 2],
 ) -> [Vec<Event>; 2] {
-    let mut out: [Vec<Event>; 2] = [0, 1].map(|c| {
-        let want = if c == 0 { Side::Left } else { Side::Right };
-        // Each primitive has at most two events per axis.
-        let only = side.iter().filter(|&&s| s == want).count();
-        Vec::with_capacity((2 * only).min(parent.len()) + fresh[c].len())
-    });
+    let mut out: [Vec<Event>; 2] =
+        [0, 1].map(|c| Vec::with_capacity((2 * only[c]).min(parent.len()) + fresh[c].len()));
     let mut next = [0usize; 2];
     for e in parent {
         let c = match side[e.prim as usize] {
@@ -619,6 +601,7 @@ fn split_events_in_order(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::tree::Node;
     use geometry::{Sphere, Triangle, Vec3};
     use proptest::prelude::*;
 
@@ -627,24 +610,13 @@ mod tests {
     /// primitives are clipped again (straddlers only) with the real builder.
     fn naive_build<S: PrimitiveSet + ?Sized>(prims: &S, params: &KdParams) -> Subtree {
         let cost = SahCost::new(params);
-        let items: Vec<(u32, Aabb)> = (0..prims.len() as u32)
-            .map(|i| (i, prims.bounds(i)))
-            .filter(|(_, b)| !b.is_empty())
-            .collect();
+        let (items, bounds) = bounded_items(prims);
         let max_depth = params
             .max_depth
             .unwrap_or_else(|| default_max_depth(items.len()))
             .min(MAX_TREE_DEPTH);
         let mut out = Subtree::default();
-        naive_node(
-            prims,
-            &cost,
-            max_depth,
-            items,
-            set_bounds(prims),
-            0,
-            &mut out,
-        );
+        naive_node(prims, &cost, max_depth, items, bounds, 0, &mut out);
         out
     }
 

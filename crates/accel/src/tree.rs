@@ -111,6 +111,42 @@ impl Subtree {
         self.nodes.push(Node::leaf(first, count));
     }
 
+    /// Appends an inner node splitting at `split` on axis `axis`, then its left and right
+    /// subtrees as `left` and `right` build them: in parallel (each into its own subtree, then
+    /// appended) when `parallel`, else in place. The layout is the same either way.
+    pub fn push_inner<L, R>(&mut self, axis: usize, split: Real, parallel: bool, left: L, right: R)
+    where
+        L: FnOnce(&mut Subtree) + Send,
+        R: FnOnce(&mut Subtree) + Send,
+    {
+        let at = self.nodes.len();
+        self.nodes.push(Node::leaf(0, 0));
+        let right_index = if parallel {
+            let (l, r) = rayon::join(
+                || {
+                    let mut sub = Subtree::default();
+                    left(&mut sub);
+                    sub
+                },
+                || {
+                    let mut sub = Subtree::default();
+                    right(&mut sub);
+                    sub
+                },
+            );
+            self.append(l);
+            let right_index = self.nodes.len() as u32;
+            self.append(r);
+            right_index
+        } else {
+            left(self);
+            let right_index = self.nodes.len() as u32;
+            right(self);
+            right_index
+        };
+        self.nodes[at] = Node::inner(axis, split, right_index);
+    }
+
     /// Appends `other` (built on its own) as the subtree rooted at the next node index.
     pub fn append(&mut self, other: Subtree) {
         let node_base = self.nodes.len() as u32;
@@ -224,12 +260,21 @@ pub fn default_max_depth(n: usize) -> u32 {
     (d.round() as u32).min(MAX_TREE_DEPTH)
 }
 
-/// Bounds of all primitives of a set (the empty box for an empty set); NaN bounds are skipped.
-pub(crate) fn set_bounds<S: crate::PrimitiveSet + ?Sized>(prims: &S) -> Aabb {
-    (0..prims.len() as u32)
-        .map(|i| prims.bounds(i))
-        .filter(|b| !b.is_empty())
-        .fold(Aabb::EMPTY, Aabb::union)
+/// Nodes with more primitives than this build their two children in parallel.
+pub(crate) const PARALLEL_MIN_PRIMS: usize = 4096;
+
+/// The primitives a tree is built over, ascending, with their bounds, and the union of those
+/// bounds (the empty box for an empty set). Primitives with empty or NaN bounds are left out:
+/// they are never hit.
+pub(crate) fn bounded_items<S: crate::PrimitiveSet + ?Sized>(
+    prims: &S,
+) -> (Vec<(u32, Aabb)>, Aabb) {
+    let items: Vec<(u32, Aabb)> = (0..prims.len() as u32)
+        .map(|i| (i, prims.bounds(i)))
+        .filter(|(_, b)| !b.is_empty())
+        .collect();
+    let bounds = items.iter().fold(Aabb::EMPTY, |u, (_, b)| u.union(*b));
+    (items, bounds)
 }
 
 /// Splits `cell` at `split` on axis `k` into its left (below) and right (above) halves.
