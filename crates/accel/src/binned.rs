@@ -5,15 +5,19 @@
 //! A node with many primitives counts the minima and maxima of its primitives' clipped bounds
 //! into a fixed number of bins per axis and evaluates the SAH at the bin boundaries only: O(N)
 //! per node instead of a sweep over sorted events. Nodes of at most [`EXACT_BELOW`] primitives
-//! switch to the exact sweep of `kd.rs`, where the candidates matter most.
+//! switch to the exact sweep of `kd.rs`, where the candidates matter most. The root's binning
+//! and partition run over parallel chunks: there, one node holds every primitive and the
+//! subtree parallelism has nothing to split yet.
 
-use crate::kd::{Builder, Pending, SplitChoice};
+use crate::kd::{Builder, SplitChoice};
 use crate::tree::{split_cell, Subtree, PARALLEL_MIN_PRIMS};
 use crate::PrimitiveSet;
-use geometry::Aabb;
+use geometry::{Aabb, Real};
+use rayon::prelude::*;
 
-/// By default, nodes with at most this many primitives are built with the exact sweep.
-pub const EXACT_BELOW: usize = 64;
+/// By default, nodes with at most this many primitives are built with the exact sweep (64 and
+/// 16 made the same trees on tree and balls within 1 % of traversal steps; 32 built fastest).
+pub const EXACT_BELOW: usize = 32;
 
 /// The binning of one build.
 #[derive(Clone, Copy, Debug)]
@@ -34,7 +38,7 @@ pub(crate) fn node<S: PrimitiveSet + ?Sized>(
     out: &mut Subtree,
 ) {
     if items.len() <= how.exact_below {
-        b.node(Pending::from_items(cell, &items, depth), out);
+        b.exact(&items, cell, depth, out);
         return;
     }
     let Some(split) = choose(b, how.bins, &items, &cell, depth) else {
@@ -66,22 +70,14 @@ fn choose<S: PrimitiveSet + ?Sized>(
     if depth >= b.max_depth || !(cell.surface_area() > 0.0) {
         return None;
     }
+    let counts = bin_counts(bins, items, cell);
     let mut best = None;
-    let mut starts = vec![0u32; bins];
-    let mut ends = vec![0u32; bins];
     for k in 0..3 {
         let (lo, hi) = (cell.min[k], cell.max[k]);
         if !(hi > lo) {
             continue;
         }
-        starts.fill(0);
-        ends.fill(0);
-        let scale = bins as f32 / (hi - lo);
-        let bin = |x: f32| (((x - lo) * scale) as usize).min(bins - 1);
-        for (_, bx) in items {
-            starts[bin(bx.min[k])] += 1;
-            ends[bin(bx.max[k])] += 1;
-        }
+        let (starts, ends) = counts[2 * k * bins..2 * (k + 1) * bins].split_at(bins);
         let axis = b.cost.axis(cell, k);
         // Plane j lies between bins j-1 and j: left holds what starts below it, right what
         // ends at or above it (an estimate; the partition decides exactly).
@@ -89,7 +85,7 @@ fn choose<S: PrimitiveSet + ?Sized>(
         for j in 1..bins {
             n_l += starts[j - 1] as usize;
             n_r -= ends[j - 1] as usize;
-            let pos = lo + (hi - lo) * (j as f32 / bins as f32);
+            let pos = lo + (hi - lo) * (j as Real / bins as Real);
             if pos <= lo || pos >= hi {
                 continue;
             }
@@ -108,17 +104,85 @@ fn choose<S: PrimitiveSet + ?Sized>(
     best.filter(|c| c.cost < b.cost.leaf(n))
 }
 
+/// Per axis `k`, the bins of the items' minima (`[2k * bins..][..bins]`) and maxima (the next
+/// `bins`), counted in one pass over the items; a flat axis keeps zero counts. Large nodes
+/// count chunks in parallel and add them up.
+fn bin_counts(bins: usize, items: &[(u32, Aabb)], cell: &Aabb) -> Vec<u32> {
+    let lo = cell.min;
+    let extent = cell.max - cell.min;
+    let scale: [Real; 3] = std::array::from_fn(|k| {
+        if extent[k] > 0.0 {
+            bins as Real / extent[k]
+        } else {
+            0.0
+        }
+    });
+    let count = |items: &[(u32, Aabb)]| {
+        let mut counts = vec![0u32; 6 * bins];
+        let bin = |x: Real, k: usize| (((x - lo[k]) * scale[k]) as usize).min(bins - 1);
+        for (_, bx) in items {
+            for k in 0..3 {
+                counts[2 * k * bins + bin(bx.min[k], k)] += 1;
+                counts[(2 * k + 1) * bins + bin(bx.max[k], k)] += 1;
+            }
+        }
+        counts
+    };
+    if items.len() <= PARALLEL_BIN_MIN {
+        return count(items);
+    }
+    items
+        .par_chunks(PARALLEL_BIN_MIN / 2)
+        .map(count)
+        .reduce_with(|mut a, b| {
+            a.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+            a
+        })
+        .unwrap_or_else(|| vec![0u32; 6 * bins])
+}
+
+/// Nodes with more items than this bin them in parallel chunks.
+const PARALLEL_BIN_MIN: usize = 1 << 16;
+
 /// Sends each primitive to the children its bounds reach into; straddlers are clipped again.
 fn partition<S: PrimitiveSet + ?Sized>(
     b: &Builder<'_, S>,
     items: Items,
     k: usize,
-    s: f32,
+    s: Real,
     left_cell: &Aabb,
     right_cell: &Aabb,
 ) -> (Items, Items) {
-    let (mut left, mut right) = (Vec::new(), Vec::new());
-    for (i, bx) in items {
+    if items.len() > PARALLEL_BIN_MIN {
+        // One node at the top of the tree: partition chunks in parallel, then concatenate in
+        // order (children keep their items ascending).
+        let parts: Vec<(Items, Items)> = items
+            .par_chunks(PARALLEL_BIN_MIN / 2)
+            .map(|chunk| partition_chunk(b, chunk, k, s, left_cell, right_cell))
+            .collect();
+        let (mut left, mut right) = (Vec::new(), Vec::new());
+        for (l, r) in parts {
+            left.extend(l);
+            right.extend(r);
+        }
+        return (left, right);
+    }
+    partition_chunk(b, &items, k, s, left_cell, right_cell)
+}
+
+fn partition_chunk<S: PrimitiveSet + ?Sized>(
+    b: &Builder<'_, S>,
+    items: &[(u32, Aabb)],
+    k: usize,
+    s: Real,
+    left_cell: &Aabb,
+    right_cell: &Aabb,
+) -> (Items, Items) {
+    let (mut left, mut right) = (
+        Vec::with_capacity(items.len()),
+        Vec::with_capacity(items.len()),
+    );
+    for &(i, bx) in items {
         let (lo, hi) = (bx.min[k], bx.max[k]);
         if hi <= s {
             // Below the plane, or lying in it (planar primitives go left).

@@ -9,7 +9,8 @@
 //! new events are sorted and merged in, so no list is ever re-sorted.
 
 use crate::tree::{
-    bounded_items, default_max_depth, split_cell, Subtree, Tree, MAX_TREE_DEPTH, PARALLEL_MIN_PRIMS,
+    bounded_items, default_max_depth, split_cell, Node, Subtree, Tree, MAX_TREE_DEPTH,
+    PARALLEL_MIN_PRIMS,
 };
 use crate::PrimitiveSet;
 use geometry::{Aabb, Real};
@@ -38,10 +39,17 @@ impl Default for KdParams {
             c_i: 20.0,
             empty_bonus: 0.0,
             max_depth: None,
-            build: KdBuild::Exact,
+            build: KdBuild::binned(DEFAULT_BINS),
         }
     }
 }
+
+/// Bins of the default build: binned SAH above [`crate::binned::EXACT_BELOW`] primitives, the
+/// exact sweep below (the hybrid of Mitsuba). Measured on the paper's tree and balls (2 cores):
+/// 25 % (tree) and 45 % (balls) less build time than [`KdBuild::Exact`] for 10 % (tree) and
+/// 1 % (balls) more traversal steps and no more intersection tests; 32 bins cost tree 16 % more
+/// steps, 256 bins a worse tree (planes off the primitives' boundaries in small nodes).
+pub const DEFAULT_BINS: u32 = 128;
 
 /// The kd build strategy: a speed knob only, the traversal stays exact either way.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -229,25 +237,31 @@ pub(crate) fn event_pos(x: Real) -> Real {
 #[inline]
 pub(crate) fn split_events(b: &Aabb, prim: u32, events: &mut [Vec<Event>; 3]) {
     for (k, list) in events.iter_mut().enumerate() {
-        let (lo, hi) = (event_pos(b.min[k]), event_pos(b.max[k]));
-        if lo == hi {
-            list.push(Event {
-                pos: lo,
-                prim,
-                kind: PLANAR,
-            });
-        } else {
-            list.push(Event {
-                pos: lo,
-                prim,
-                kind: START,
-            });
-            list.push(Event {
-                pos: hi,
-                prim,
-                kind: END,
-            });
-        }
+        axis_events(b, k, prim, list);
+    }
+}
+
+/// The split events of a primitive with clipped bounds `b` on axis `k`, appended to `list`.
+#[inline]
+fn axis_events(b: &Aabb, k: usize, prim: u32, list: &mut Vec<Event>) {
+    let (lo, hi) = (event_pos(b.min[k]), event_pos(b.max[k]));
+    if lo == hi {
+        list.push(Event {
+            pos: lo,
+            prim,
+            kind: PLANAR,
+        });
+    } else {
+        list.push(Event {
+            pos: lo,
+            prim,
+            kind: START,
+        });
+        list.push(Event {
+            pos: hi,
+            prim,
+            kind: END,
+        });
     }
 }
 
@@ -264,21 +278,40 @@ pub(crate) fn sweep(
     n: usize,
     best: &mut Option<SplitChoice>,
 ) {
+    sweep_by(cost, cell, k, events, n, best, |e| (e.pos, e.kind));
+}
+
+/// [`sweep`] over events in any sorted representation, read through `pos_kind`.
+#[inline(always)]
+fn sweep_by<E: Copy>(
+    cost: &SahCost,
+    cell: &Aabb,
+    k: usize,
+    events: &[E],
+    n: usize,
+    best: &mut Option<SplitChoice>,
+    pos_kind: impl Fn(E) -> (Real, u8),
+) {
     let axis = cost.axis(cell, k);
     let (mut n_l, mut n_r) = (0usize, n);
     let mut i = 0;
     while i < events.len() {
-        let pos = events[i].pos;
-        let count = |i: &mut usize, kind: u8| {
-            let start = *i;
-            while *i < events.len() && events[*i].pos == pos && events[*i].kind == kind {
-                *i += 1;
+        let pos = pos_kind(events[i]).0;
+        // The events at `pos` by kind; sorted, they come as ends, planar, starts.
+        let mut count = [0usize; 3];
+        while let Some(&e) = events.get(i) {
+            let (p, kind) = pos_kind(e);
+            if p != pos {
+                break;
             }
-            *i - start
-        };
-        let ends = count(&mut i, END);
-        let planar = count(&mut i, PLANAR);
-        let starts = count(&mut i, START);
+            count[kind as usize] += 1;
+            i += 1;
+        }
+        let [ends, planar, starts] = [
+            count[END as usize],
+            count[PLANAR as usize],
+            count[START as usize],
+        ];
         n_r -= planar + ends;
         let left = axis.split(pos, n_l + planar, n_r);
         SplitChoice::offer(
@@ -303,6 +336,37 @@ pub(crate) fn sweep(
             );
         }
         n_l += starts + planar;
+    }
+}
+
+/// An event of the per-node-sort builder packed into one sortable word: the position's order
+/// bits above the kind. The sweep needs no primitive, and a `u64` sorts fastest.
+#[inline]
+fn packed_event(pos: Real, kind: u8) -> u64 {
+    (u64::from(ordered_bits(pos)) << 2) | u64::from(kind)
+}
+
+/// The position and kind of a [`packed_event`].
+#[inline]
+fn unpack_event(key: u64) -> (Real, u8) {
+    let bits = (key >> 2) as u32;
+    let raw = if bits >> 31 == 1 {
+        bits & !(1 << 31)
+    } else {
+        !bits
+    };
+    (Real::from_bits(raw), (key & 3) as u8)
+}
+
+/// The packed split events of clipped bounds `b` on axis `k`, appended to `list`.
+#[inline]
+fn packed_events(b: &Aabb, k: usize, list: &mut Vec<u64>) {
+    let (lo, hi) = (event_pos(b.min[k]), event_pos(b.max[k]));
+    if lo == hi {
+        list.push(packed_event(lo, PLANAR));
+    } else {
+        list.push(packed_event(lo, START));
+        list.push(packed_event(hi, END));
     }
 }
 
@@ -334,6 +398,44 @@ fn classify(events: &[Event], n: usize, split: &SplitChoice) -> Vec<Side> {
         }
     }
     side
+}
+
+/// Which children a primitive with clipped bounds `b` belongs to, from its bounds alone: the
+/// same answer [`classify`] reads from the events.
+#[inline]
+fn side_of(b: &Aabb, split: &SplitChoice) -> Side {
+    let (lo, hi) = (b.min[split.axis], b.max[split.axis]);
+    let s = split.pos;
+    if lo == hi {
+        if lo < s || (lo == s && split.planar_left) {
+            Side::Left
+        } else {
+            Side::Right
+        }
+    } else if hi <= s {
+        Side::Left
+    } else if lo >= s {
+        Side::Right
+    } else {
+        Side::Both
+    }
+}
+
+/// A primitive of a node with its bounds clipped to the node's cell.
+pub(crate) type Item = (u32, Aabb);
+
+/// Nodes of at most this many primitives are built by sorting their events afresh (the
+/// O(N log^2 N) variant of Wald & Havran, sec. 4.1) over one reused item buffer: for small nodes
+/// a sort of a few hundred events costs less than splitting sorted lists, and no node allocates.
+/// The tree is the same: the candidates, the cost and the classification are.
+pub(crate) const SORT_BELOW: usize = 256;
+
+/// Buffers of the per-node-sort builder, reused by all nodes of one subtree. A node's items are
+/// `items[start..]`; its children's are appended after them and dropped when built.
+#[derive(Default)]
+struct Scratch {
+    items: Vec<Item>,
+    events: Vec<u64>,
 }
 
 /// A node waiting to be built: its cell, its primitives (global indices, ascending) and their
@@ -369,9 +471,20 @@ pub(crate) fn build_subtree<S: PrimitiveSet + ?Sized>(
     prims: &S,
     params: &KdParams,
 ) -> (Subtree, Aabb) {
+    build_subtree_sorting_below(prims, params, SORT_BELOW)
+}
+
+/// [`build_subtree`] with nodes of at most `sort_below` primitives built by sorting per node
+/// (tests pass 0 to run the event-splitting builder down to the leaves).
+fn build_subtree_sorting_below<S: PrimitiveSet + ?Sized>(
+    prims: &S,
+    params: &KdParams,
+    sort_below: usize,
+) -> (Subtree, Aabb) {
     let (items, bounds) = bounded_items(prims);
     let builder = Builder {
         prims,
+        sort_below,
         cost: SahCost::new(params),
         max_depth: params
             .max_depth
@@ -380,7 +493,7 @@ pub(crate) fn build_subtree<S: PrimitiveSet + ?Sized>(
     };
     let mut out = Subtree::default();
     match params.build {
-        KdBuild::Exact => builder.node(Pending::from_items(bounds, &items, 0), &mut out),
+        KdBuild::Exact => builder.exact(&items, bounds, 0, &mut out),
         KdBuild::Binned { bins, exact_below } => {
             let how = crate::binned::Binning {
                 bins: bins.max(2) as usize,
@@ -393,6 +506,23 @@ pub(crate) fn build_subtree<S: PrimitiveSet + ?Sized>(
 }
 
 impl Pending {
+    /// The node's primitives with their clipped bounds, read back from the events.
+    fn items(&self) -> Vec<Item> {
+        let mut items: Vec<Item> = self.prims.iter().map(|&i| (i, Aabb::EMPTY)).collect();
+        for (k, list) in self.events.iter().enumerate() {
+            for e in list {
+                let b = &mut items[e.prim as usize].1;
+                if e.kind != END {
+                    b.min[k] = e.pos;
+                }
+                if e.kind != START {
+                    b.max[k] = e.pos;
+                }
+            }
+        }
+        items
+    }
+
     /// A node for the exact sweep from primitives (ascending) and their clipped bounds.
     pub(crate) fn from_items(cell: Aabb, items: &[(u32, Aabb)], depth: u32) -> Self {
         let mut node = Pending {
@@ -414,12 +544,113 @@ impl Pending {
 
 pub(crate) struct Builder<'a, S: ?Sized> {
     pub prims: &'a S,
+    /// Nodes of at most this many primitives sort their events per node ([`SORT_BELOW`]).
+    pub sort_below: usize,
     pub cost: SahCost,
     pub max_depth: u32,
 }
 
 impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
+    /// Builds the subtree of `cell` over `items` (ascending indices, clipped bounds) with the
+    /// exact sweep: by sorting per node when small, by splitting sorted event lists otherwise.
+    pub(crate) fn exact(&self, items: &[Item], cell: Aabb, depth: u32, out: &mut Subtree) {
+        if items.len() <= self.sort_below {
+            let mut scratch = Scratch::default();
+            scratch.items.extend_from_slice(items);
+            self.sorted_node(&mut scratch, 0, cell, depth, out);
+        } else {
+            self.node(Pending::from_items(cell, items, depth), out);
+        }
+    }
+
+    /// Builds the node over `scratch.items[start..]`, and drops those items.
+    fn sorted_node(
+        &self,
+        scratch: &mut Scratch,
+        start: usize,
+        cell: Aabb,
+        depth: u32,
+        out: &mut Subtree,
+    ) {
+        let Some(split) = self.choose_sorted(scratch, start, &cell, depth) else {
+            out.push_leaf(scratch.items[start..].iter().map(|it| it.0));
+            scratch.items.truncate(start);
+            return;
+        };
+        let (left_cell, right_cell) = split_cell(&cell, split.axis, split.pos);
+        // Right items first, then left ones: the left child is built first and, once built,
+        // leaves the right child's items at the end of the buffer.
+        let end = scratch.items.len();
+        self.push_side(scratch, start..end, &split, Side::Right, &right_cell);
+        let mid = scratch.items.len();
+        self.push_side(scratch, start..end, &split, Side::Left, &left_cell);
+        let at = out.nodes.len();
+        out.nodes.push(Node::leaf(0, 0));
+        self.sorted_node(scratch, mid, left_cell, depth + 1, out);
+        let right_index = out.nodes.len() as u32;
+        self.sorted_node(scratch, end, right_cell, depth + 1, out);
+        out.nodes[at] = Node::inner(split.axis, split.pos, right_index);
+        scratch.items.truncate(start);
+    }
+
+    /// Appends the items of `range` that go to `want` (straddlers clipped to `child`) in order.
+    fn push_side(
+        &self,
+        scratch: &mut Scratch,
+        range: std::ops::Range<usize>,
+        split: &SplitChoice,
+        want: Side,
+        child: &Aabb,
+    ) {
+        for j in range {
+            let (i, b) = scratch.items[j];
+            let side = side_of(&b, split);
+            if side == want {
+                scratch.items.push((i, b));
+            } else if side == Side::Both {
+                let clipped = self.prims.clipped_bounds(i, child);
+                if !clipped.is_empty() {
+                    scratch.items.push((i, clipped));
+                }
+            }
+        }
+    }
+
+    /// The cheapest plane of the node over `scratch.items[start..]`, sorting each axis's events.
+    fn choose_sorted(
+        &self,
+        scratch: &mut Scratch,
+        start: usize,
+        cell: &Aabb,
+        depth: u32,
+    ) -> Option<SplitChoice> {
+        let items = &scratch.items[start..];
+        let n = items.len();
+        if n == 0 || depth >= self.max_depth || !(cell.surface_area() > 0.0) {
+            return None;
+        }
+        let mut best = None;
+        for k in 0..3 {
+            if !(cell.max[k] > cell.min[k]) {
+                continue;
+            }
+            let events = &mut scratch.events;
+            events.clear();
+            for (_, b) in items {
+                packed_events(b, k, events);
+            }
+            events.sort_unstable();
+            sweep_by(&self.cost, cell, k, events, n, &mut best, unpack_event);
+        }
+        best.filter(|b| b.cost < self.cost.leaf(n))
+    }
+
     pub(crate) fn node(&self, node: Pending, out: &mut Subtree) {
+        if node.prims.len() <= self.sort_below {
+            let items = node.items();
+            self.exact(&items, node.cell, node.depth, out);
+            return;
+        }
         let Some(split) = self.choose(&node) else {
             out.push_leaf(node.prims);
             return;
@@ -605,6 +836,14 @@ mod tests {
     use geometry::{Sphere, Triangle, Vec3};
     use proptest::prelude::*;
 
+    /// The default parameters with the exact sweep at every node (the reference builder's).
+    fn exact_params() -> KdParams {
+        KdParams {
+            build: KdBuild::Exact,
+            ..KdParams::default()
+        }
+    }
+
     /// The reference builder: at every node, every candidate plane is counted by looking at every
     /// primitive (O(N^2) per node). It shares only the cost function and the rule for which
     /// primitives are clipped again (straddlers only) with the real builder.
@@ -748,10 +987,13 @@ mod tests {
             bonus in prop_oneof![Just(0.0f32), Just(0.8)],
             c_t in prop_oneof![Just(1.0f32), Just(15.0)],
         ) {
-            let params = KdParams { c_t, c_i: 20.0, empty_bonus: bonus, ..KdParams::default() };
-            let (fast, _) = build_subtree(&tris, &params);
+            let params = KdParams { c_t, c_i: 20.0, empty_bonus: bonus, ..exact_params() };
             let naive = naive_build(&tris, &params);
-            prop_assert_eq!(fast, naive);
+            // Sorting per node everywhere, splitting event lists everywhere, and a mix.
+            for sort_below in [usize::MAX, 0, 8] {
+                let (fast, _) = build_subtree_sorting_below(&tris, &params, sort_below);
+                prop_assert_eq!(&fast, &naive, "sort_below {}", sort_below);
+            }
         }
 
         #[test]
@@ -760,8 +1002,12 @@ mod tests {
             r in 0.05f32..1.0,
         ) {
             let spheres: Vec<Sphere> = centres.into_iter().map(|c| Sphere::new(c, r)).collect();
-            let params = KdParams::default();
-            prop_assert_eq!(build_subtree(&spheres, &params).0, naive_build(&spheres, &params));
+            let params = exact_params();
+            let naive = naive_build(&spheres, &params);
+            for sort_below in [usize::MAX, 0, 8] {
+                let (fast, _) = build_subtree_sorting_below(&spheres, &params, sort_below);
+                prop_assert_eq!(&fast, &naive, "sort_below {}", sort_below);
+            }
         }
     }
 
@@ -780,10 +1026,13 @@ mod tests {
             );
             tris.push(Triangle::new(p, p + Vec3::X * 0.1, p + Vec3::Y * 0.1));
         }
-        let params = KdParams::default();
-        let (fast, _) = build_subtree(&tris, &params);
-        assert!(fast.nodes.len() > 100);
-        assert_eq!(fast, naive_build(&tris, &params));
+        let params = exact_params();
+        let naive = naive_build(&tris, &params);
+        for sort_below in [SORT_BELOW, 0] {
+            let (fast, _) = build_subtree_sorting_below(&tris, &params, sort_below);
+            assert!(fast.nodes.len() > 100);
+            assert_eq!(fast, naive, "sort_below {sort_below}");
+        }
     }
 
     #[test]
@@ -863,6 +1112,18 @@ mod tests {
         assert!(ordered_bits(-1.0) < ordered_bits(-0.5));
         assert!(ordered_bits(-0.5) < ordered_bits(0.0));
         assert!(ordered_bits(0.0) < ordered_bits(f32::INFINITY));
+        // Packed events keep position and kind, and sort by position, then kind.
+        let xs = [f32::NEG_INFINITY, -3.5, -1e-30, 0.0, 1e-30, 2.0, f32::MAX];
+        for (i, &x) in xs.iter().enumerate() {
+            for kind in [END, PLANAR, START] {
+                assert_eq!(unpack_event(packed_event(x, kind)), (x, kind));
+            }
+            if let Some(&y) = xs.get(i + 1) {
+                assert!(packed_event(x, START) < packed_event(y, END));
+            }
+            assert!(packed_event(x, END) < packed_event(x, PLANAR));
+            assert!(packed_event(x, PLANAR) < packed_event(x, START));
+        }
         // A sphere with NaN bounds is left out of the tree instead of poisoning it.
         let spheres = vec![
             Sphere::new(Vec3::ZERO, 1.0),
@@ -909,7 +1170,7 @@ mod tests {
             );
             tris.push(Triangle::new(p, p + Vec3::X * 0.2, p + Vec3::Z * 0.2));
         }
-        let exact = KdTree::build(&tris, &KdParams::default()).tree().stats();
+        let exact = KdTree::build(&tris, &exact_params()).tree().stats();
         let params = KdParams {
             build: KdBuild::binned(32),
             ..KdParams::default()

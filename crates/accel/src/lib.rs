@@ -20,7 +20,7 @@ pub use brute::BruteForce;
 pub use bsp::{BspParams, BspTree};
 pub use counter::{Counter, NoCount, RayCounts};
 pub use geometry::{Aabb, Hit, Ray, Real};
-pub use kd::{AxisCost, KdBuild, KdParams, KdTree, SahCost};
+pub use kd::{AxisCost, KdBuild, KdParams, KdTree, SahCost, DEFAULT_BINS};
 pub use set::PrimitiveSet;
 pub use tree::{default_max_depth, Node, Tree, TreeStats, MAX_TREE_DEPTH};
 

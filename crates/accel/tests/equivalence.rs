@@ -138,9 +138,29 @@ fn accels(s: &Mixed) -> Vec<Accel> {
         },
         ..AccelParams::default()
     };
+    // The exact sweep everywhere, and the default hybrid switching to it below 8 primitives.
+    let exact = AccelParams {
+        kd: KdParams {
+            build: KdBuild::Exact,
+            ..KdParams::default()
+        },
+        ..AccelParams::default()
+    };
+    let hybrid = AccelParams {
+        kd: KdParams {
+            build: KdBuild::Binned {
+                bins: accel::DEFAULT_BINS,
+                exact_below: 8,
+            },
+            ..KdParams::default()
+        },
+        ..AccelParams::default()
+    };
     vec![
         Accel::build(AccelKind::Bsp, s),
         Accel::build(AccelKind::Kd, s),
+        Accel::build_with(AccelKind::Kd, s, &exact),
+        Accel::build_with(AccelKind::Kd, s, &hybrid),
         Accel::build_with(AccelKind::Bsp, s, &small),
         Accel::build_with(AccelKind::Kd, s, &small),
         Accel::build_with(AccelKind::Kd, s, &binned),

@@ -75,9 +75,9 @@ struct Args {
     #[arg(long, default_value_t = accel::KdParams::default().empty_bonus, value_parser = parse_bonus)]
     empty_bonus: f32,
     /// kd-tree build: "exact" (every primitive boundary a candidate, O(N log N)) or
-    /// "binned[:BINS]" (SAH at BINS-1 planes per axis above 64 primitives: faster build,
-    /// slightly worse tree; the picture is the same).
-    #[arg(long, default_value = "exact")]
+    /// "binned[:BINS]" (SAH at BINS-1 planes per axis above 32 primitives, the exact sweep
+    /// below: faster build, slightly worse tree; the picture is the same).
+    #[arg(long, default_value = "binned:128")]
     kd_build: accel::KdBuild,
     /// Image width [default: the scene's, else 1024; with --height only, the scene's aspect].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SIZE as i64))]
