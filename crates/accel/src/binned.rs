@@ -4,16 +4,13 @@
 //!
 //! A node with many primitives counts the minima and maxima of its primitives' clipped bounds
 //! into a fixed number of bins per axis and evaluates the SAH at the bin boundaries only: O(N)
-//! per node instead of a sweep over sorted events. Nodes of at most [`EXACT_BELOW`] primitives
+//! per node instead of a sweep over sorted events. Nodes of at most [`EXACT_BELOW`](crate::EXACT_BELOW) primitives
 //! switch to the exact sweep of `kd.rs`, where the candidates matter most.
 
-use crate::kd::{Builder, Pending, SplitChoice};
-use crate::tree::{split_cell, Subtree, PARALLEL_MIN_PRIMS};
-use crate::PrimitiveSet;
-use geometry::Aabb;
-
-/// By default, nodes with at most this many primitives are built with the exact sweep.
-pub const EXACT_BELOW: usize = 64;
+use super::geo::{Aabb, Real};
+use super::kd::{Builder, Pending, SplitChoice};
+use super::tree::{split_cell, Subtree, PARALLEL_MIN_PRIMS};
+use super::PrimitiveSet;
 
 /// The binning of one build.
 #[derive(Clone, Copy, Debug)]
@@ -76,8 +73,8 @@ fn choose<S: PrimitiveSet + ?Sized>(
         }
         starts.fill(0);
         ends.fill(0);
-        let scale = bins as f32 / (hi - lo);
-        let bin = |x: f32| (((x - lo) * scale) as usize).min(bins - 1);
+        let scale = bins as Real / (hi - lo);
+        let bin = |x: Real| (((x - lo) * scale) as usize).min(bins - 1);
         for (_, bx) in items {
             starts[bin(bx.min[k])] += 1;
             ends[bin(bx.max[k])] += 1;
@@ -89,7 +86,7 @@ fn choose<S: PrimitiveSet + ?Sized>(
         for j in 1..bins {
             n_l += starts[j - 1] as usize;
             n_r -= ends[j - 1] as usize;
-            let pos = lo + (hi - lo) * (j as f32 / bins as f32);
+            let pos = lo + (hi - lo) * (j as Real / bins as Real);
             if pos <= lo || pos >= hi {
                 continue;
             }
@@ -113,7 +110,7 @@ fn partition<S: PrimitiveSet + ?Sized>(
     b: &Builder<'_, S>,
     items: Items,
     k: usize,
-    s: f32,
+    s: Real,
     left_cell: &Aabb,
     right_cell: &Aabb,
 ) -> (Items, Items) {

@@ -1,5 +1,5 @@
-use crate::{Counter, PrimitiveSet};
-use geometry::{Hit, Ray, Real};
+use super::geo::{Hit, Ray, Real};
+use super::{Counter, PrimitiveSet};
 
 /// No acceleration: every query tests every primitive, in index order.
 ///

@@ -4,40 +4,17 @@
 //! cell) reach across the plane goes to both halves; recursion stops at a minimum number of
 //! primitives or at a maximum depth.
 
-use crate::tree::{
+use super::geo::{Aabb, Real};
+use super::tree::{
     bounded_items, default_max_depth, split_cell, Subtree, Tree, MAX_TREE_DEPTH, PARALLEL_MIN_PRIMS,
 };
-use crate::PrimitiveSet;
-use geometry::Aabb;
+use super::{BspParams, PrimitiveSet};
 
 /// A split whose halves hold more than this many times the node's primitives is not made.
 const MAX_GROWTH: f64 = 1.8;
 
 /// Primitives of a node with their bounds clipped to the node's cell.
 type Items = Vec<(u32, Aabb)>;
-
-/// Options of the BSP build.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BspParams {
-    /// Depth limit; `None` takes [`default_max_depth`] of the primitive count.
-    pub max_depth: Option<u32>,
-    /// A node with at most this many primitives becomes a leaf.
-    pub min_prims: u32,
-}
-
-impl Default for BspParams {
-    /// Chosen by a sweep of depth 12..32 and min-prims 1..8 on ships, tree and balls
-    /// (issue 3's note): the midpoint tree wastes levels on empty space, so deep trees win
-    /// (render time falls until depth ~32 on tree and balls), and 4 primitives per leaf was
-    /// as fast as 1 or 2 with a third of the nodes. `8 + 1.3 log2 N` gives 21, 31 and 33 on
-    /// the three scenes, at the measured optimum.
-    fn default() -> Self {
-        BspParams {
-            max_depth: None,
-            min_prims: 4,
-        }
-    }
-}
 
 /// A midpoint BSP tree over a [`PrimitiveSet`] (paper section 3.1).
 #[derive(Clone, Debug)]
@@ -60,7 +37,7 @@ impl BspTree {
         };
         let mut out = Subtree::default();
         builder.node(items, bounds, 0, &mut out);
-        let cost = crate::kd::KdParams::default();
+        let cost = super::KdParams::default();
         BspTree {
             tree: Tree::new(out, bounds, cost.c_t.into(), cost.c_i.into()),
         }
@@ -111,7 +88,7 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
         &self,
         items: &Items,
         k: usize,
-        split: f32,
+        split: Real,
         left_cell: &Aabb,
         right_cell: &Aabb,
     ) -> (Items, Items) {

@@ -8,79 +8,12 @@
 //! the children's lists. Only primitives that straddle the plane are clipped again; their few
 //! new events are sorted and merged in, so no list is ever re-sorted.
 
-use crate::tree::{
+use super::geo::{Aabb, Real, RealBits};
+use super::tree::{
     bounded_items, default_max_depth, split_cell, Subtree, Tree, MAX_TREE_DEPTH, PARALLEL_MIN_PRIMS,
 };
-use crate::PrimitiveSet;
-use geometry::{Aabb, Real};
+use super::{KdBuild, KdParams, PrimitiveSet};
 use rayon::prelude::*;
-
-/// Options of the kd-tree build.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct KdParams {
-    /// Cost of one traversal step (`C_T`).
-    pub c_t: f32,
-    /// Cost of one ray/primitive intersection test (`C_I`).
-    pub c_i: f32,
-    /// Fraction of the cost taken off a split that leaves one side empty (and not flat);
-    /// 0 gives the paper's cost exactly.
-    pub empty_bonus: f32,
-    /// Depth limit; `None` takes [`default_max_depth`] of the primitive count.
-    pub max_depth: Option<u32>,
-    /// How candidate planes are found.
-    pub build: KdBuild,
-}
-
-impl Default for KdParams {
-    fn default() -> Self {
-        KdParams {
-            c_t: 15.0,
-            c_i: 20.0,
-            empty_bonus: 0.0,
-            max_depth: None,
-            build: KdBuild::Exact,
-        }
-    }
-}
-
-/// The kd build strategy: a speed knob only, the traversal stays exact either way.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KdBuild {
-    /// Every primitive boundary is a candidate (Wald & Havran 2006): the best SAH tree.
-    Exact,
-    /// Nodes with more than `exact_below` primitives evaluate the cost at `bins - 1` evenly
-    /// spaced planes per axis (binned SAH after Wald 2007 and Shevtsov et al. 2007); smaller
-    /// nodes use the exact sweep. Faster to build, slightly worse tree.
-    Binned { bins: u32, exact_below: u32 },
-}
-
-impl KdBuild {
-    /// Binned SAH with `bins` bins above [`crate::binned::EXACT_BELOW`] primitives.
-    pub fn binned(bins: u32) -> Self {
-        KdBuild::Binned {
-            bins,
-            exact_below: crate::binned::EXACT_BELOW as u32,
-        }
-    }
-}
-
-impl std::str::FromStr for KdBuild {
-    type Err = String;
-    /// `exact`, `binned` (32 bins) or `binned:BINS` with 2 <= BINS <= 1024.
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s.split_once(':') {
-            None if s == "exact" => Ok(KdBuild::Exact),
-            None if s == "binned" => Ok(KdBuild::binned(32)),
-            Some(("binned", n)) => match n.parse::<u32>() {
-                Ok(bins) if (2..=1024).contains(&bins) => Ok(KdBuild::binned(bins)),
-                _ => Err(format!("bins must be an integer in 2..=1024, found '{n}'")),
-            },
-            _ => Err(format!(
-                "unknown kd build '{s}' (expected exact, binned or binned:BINS)"
-            )),
-        }
-    }
-}
 
 /// The surface area heuristic, the paper's eq. (3):
 /// `K = C_T + C_I (S_L/S_V N_L + S_R/S_V N_R)`; a node is a leaf when no plane beats `C_I N`.
@@ -203,19 +136,20 @@ pub(crate) struct Event {
 
 impl Event {
     #[inline]
-    fn key(&self) -> (u32, u8, u32) {
+    fn key(&self) -> (RealBits, u8, u32) {
         (ordered_bits(self.pos), self.kind, self.prim)
     }
 }
 
-/// A total order on f32 as an unsigned key (the order of `f32::total_cmp`).
+/// A total order on [`Real`] as an unsigned key (the order of `total_cmp`).
 #[inline]
-fn ordered_bits(x: Real) -> u32 {
+fn ordered_bits(x: Real) -> RealBits {
     let b = x.to_bits();
-    if b >> 31 == 1 {
+    let sign: RealBits = 1 << (RealBits::BITS - 1);
+    if b & sign != 0 {
         !b
     } else {
-        b | (1 << 31)
+        b | sign
     }
 }
 
@@ -382,11 +316,11 @@ pub(crate) fn build_subtree<S: PrimitiveSet + ?Sized>(
     match params.build {
         KdBuild::Exact => builder.node(Pending::from_items(bounds, &items, 0), &mut out),
         KdBuild::Binned { bins, exact_below } => {
-            let how = crate::binned::Binning {
+            let how = super::binned::Binning {
                 bins: bins.max(2) as usize,
                 exact_below: exact_below as usize,
             };
-            crate::binned::node(&builder, &how, items, bounds, 0, &mut out)
+            super::binned::node(&builder, &how, items, bounds, 0, &mut out)
         }
     }
     (out, bounds)
@@ -600,8 +534,8 @@ fn split_events_in_order(
 
 #[cfg(test)]
 mod tests {
+    use super::super::tree::Node;
     use super::*;
-    use crate::tree::Node;
     use geometry::{Sphere, Triangle, Vec3};
     use proptest::prelude::*;
 

@@ -5,175 +5,102 @@
 //! any hit up to a distance), and the accelerators themselves. Trees store primitive indices
 //! only and are queried together with the primitive set they were built from.
 //!
+//! Every precision-dependent item exists in single precision ([`single`], re-exported at the
+//! crate root) and in double precision ([`double`]), compiled from the same source files over
+//! `geometry::single` and `geometry::double`; build options, kinds and statistics are shared.
+//! The unit tests next to the code run on [`single`]; the integration tests exercise [`double`].
+//!
 //! It must not know spheres or triangles by name, nor shading, scenes or files.
 
-mod binned;
-mod brute;
-mod bsp;
 mod counter;
-mod kd;
-mod set;
-mod traverse;
-mod tree;
+mod params;
+mod stats;
 
-pub use brute::BruteForce;
-pub use bsp::{BspParams, BspTree};
 pub use counter::{Counter, NoCount, RayCounts};
-pub use geometry::{Aabb, Hit, Ray, Real};
-pub use kd::{AxisCost, KdBuild, KdParams, KdTree, SahCost};
-pub use set::PrimitiveSet;
-pub use tree::{default_max_depth, Node, Tree, TreeStats, MAX_TREE_DEPTH};
+pub use params::{AccelKind, AccelParams, BspParams, KdBuild, KdParams, EXACT_BELOW};
+pub use stats::TreeStats;
 
-/// Which accelerator to build.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum AccelKind {
-    /// Test every primitive: the oracle every tree is checked against.
-    None,
-    /// Midpoint BSP tree (paper section 3.1).
-    Bsp,
-    /// SAH kd-tree (paper section 3.2).
-    Kd,
+/// Declares one precision's accelerators from the shared source files over `geometry::$geo`.
+macro_rules! accel_in_precision {
+    ($geo:ident) => {
+        pub use crate::{Counter, NoCount, RayCounts};
+        use ::geometry::$geo as geo;
+        pub use geo::{Aabb, Hit, Ray, Real};
+
+        // Each precision compiles the same files: the duplication is the point, and widening
+        // conversions to f64 (or casts to RealBits) are no-ops in the f64 build.
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "binned.rs"]
+        mod binned;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "brute.rs"]
+        mod brute;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "bsp.rs"]
+        mod bsp;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "kd.rs"]
+        mod kd;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "runtime.rs"]
+        mod runtime;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "set.rs"]
+        mod set;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "traverse.rs"]
+        mod traverse;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "tree.rs"]
+        mod tree;
+
+        pub use crate::{AccelKind, AccelParams, BspParams, KdBuild, KdParams, TreeStats};
+        pub use brute::BruteForce;
+        pub use bsp::BspTree;
+        pub use kd::{AxisCost, KdTree, SahCost};
+        pub use runtime::Accel;
+        pub use set::PrimitiveSet;
+        pub use tree::{default_max_depth, Node, Tree, MAX_TREE_DEPTH};
+    };
 }
 
-impl AccelKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            AccelKind::None => "none",
-            AccelKind::Bsp => "bsp",
-            AccelKind::Kd => "kd",
-        }
-    }
-}
+#[cfg(not(test))]
+pub mod double;
+pub mod single;
 
-impl std::str::FromStr for AccelKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "none" => Ok(AccelKind::None),
-            "bsp" => Ok(AccelKind::Bsp),
-            "kd" => Ok(AccelKind::Kd),
-            other => Err(format!(
-                "unknown accelerator '{other}' (expected none, bsp or kd)"
-            )),
-        }
-    }
-}
-
-impl std::fmt::Display for AccelKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// Build options of every accelerator.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct AccelParams {
-    pub bsp: BspParams,
-    pub kd: KdParams,
-}
-
-/// An accelerator chosen at run time.
-#[derive(Debug)]
-pub enum Accel {
-    None(BruteForce),
-    Bsp(BspTree),
-    Kd(KdTree),
-}
-
-impl Accel {
-    /// Builds the accelerator of `kind` over `prims` with default options.
-    pub fn build<S: PrimitiveSet + ?Sized>(kind: AccelKind, prims: &S) -> Self {
-        Self::build_with(kind, prims, &AccelParams::default())
-    }
-
-    /// Builds the accelerator of `kind` over `prims`.
-    pub fn build_with<S: PrimitiveSet + ?Sized>(
-        kind: AccelKind,
-        prims: &S,
-        params: &AccelParams,
-    ) -> Self {
-        match kind {
-            AccelKind::None => Accel::None(BruteForce::new(prims)),
-            AccelKind::Bsp => Accel::Bsp(BspTree::build(prims, &params.bsp)),
-            AccelKind::Kd => Accel::Kd(KdTree::build(prims, &params.kd)),
-        }
-    }
-
-    pub fn kind(&self) -> AccelKind {
-        match self {
-            Accel::None(_) => AccelKind::None,
-            Accel::Bsp(_) => AccelKind::Bsp,
-            Accel::Kd(_) => AccelKind::Kd,
-        }
-    }
-
-    /// The tree behind a BSP or kd accelerator.
-    pub fn tree(&self) -> Option<&Tree> {
-        match self {
-            Accel::None(_) => None,
-            Accel::Bsp(t) => Some(t.tree()),
-            Accel::Kd(t) => Some(t.tree()),
-        }
-    }
-
-    /// Bytes the accelerator keeps beyond the primitives: 8 per node, 4 per leaf reference.
-    pub fn memory_bytes(&self) -> usize {
-        self.tree().map_or(0, |t| {
-            std::mem::size_of_val(t.nodes()) + std::mem::size_of_val(t.prim_indices())
-        })
-    }
-
-    /// Node and leaf figures of the tree (all zero for brute force).
-    pub fn stats(&self) -> TreeStats {
-        self.tree().map(Tree::stats).unwrap_or_default()
-    }
-
-    /// The nearest hit with `0 < t <= t_max`, ties broken by the lower primitive index.
-    #[inline]
-    pub fn nearest<S: PrimitiveSet + ?Sized>(
-        &self,
-        prims: &S,
-        ray: &Ray,
-        t_max: Real,
-    ) -> Option<Hit> {
-        self.nearest_counted(prims, ray, t_max, &mut NoCount)
-    }
-
-    /// Whether any primitive is hit with `0 < t <= t_max` (shadow rays); stops at the first.
-    #[inline]
-    pub fn occluded<S: PrimitiveSet + ?Sized>(&self, prims: &S, ray: &Ray, t_max: Real) -> bool {
-        self.occluded_counted(prims, ray, t_max, &mut NoCount)
-    }
-
-    /// [`Accel::nearest`], counting traversal steps and intersection tests in `c`.
-    #[inline]
-    pub fn nearest_counted<S: PrimitiveSet + ?Sized, C: Counter>(
-        &self,
-        prims: &S,
-        ray: &Ray,
-        t_max: Real,
-        c: &mut C,
-    ) -> Option<Hit> {
-        match self {
-            Accel::None(b) => b.nearest(prims, ray, t_max, c),
-            Accel::Bsp(t) => t.tree().nearest(prims, ray, t_max, c),
-            Accel::Kd(t) => t.tree().nearest(prims, ray, t_max, c),
-        }
-    }
-
-    /// [`Accel::occluded`], counting traversal steps and intersection tests in `c`.
-    #[inline]
-    pub fn occluded_counted<S: PrimitiveSet + ?Sized, C: Counter>(
-        &self,
-        prims: &S,
-        ray: &Ray,
-        t_max: Real,
-        c: &mut C,
-    ) -> bool {
-        match self {
-            Accel::None(b) => b.occluded(prims, ray, t_max, c),
-            Accel::Bsp(t) => t.tree().occluded(prims, ray, t_max, c),
-            Accel::Kd(t) => t.tree().occluded(prims, ray, t_max, c),
-        }
-    }
-}
+pub use single::{
+    default_max_depth, Aabb, Accel, AxisCost, BruteForce, BspTree, Hit, KdTree, Node, PrimitiveSet,
+    Ray, Real, SahCost, Tree, MAX_TREE_DEPTH,
+};

@@ -1,4 +1,4 @@
-use geometry::{Aabb, Hit, Primitive, Ray, Real};
+use super::geo::{Aabb, Hit, Primitive, Ray, Real};
 
 /// The primitives an accelerator is built over, addressed by index.
 ///

@@ -21,13 +21,14 @@
 //!   compared by `(t, primitive)`, so ties at a cell boundary go to the lower index as in brute
 //!   force.
 
-use crate::tree::{Tree, MAX_TREE_DEPTH};
-use crate::{Counter, PrimitiveSet};
-use geometry::{Aabb, Hit, Ray, Real, Vec3};
+use super::geo::{Aabb, Hit, Ray, Real, Vec3};
+use super::tree::{Tree, MAX_TREE_DEPTH};
+use super::{Counter, PrimitiveSet};
 use std::cell::RefCell;
 
-/// Relative rounding tolerance of coordinates and distances (16 f32 ulps).
-const REL_TOL: Real = 1.0 / (1 << 20) as Real;
+/// Relative rounding tolerance of coordinates and distances: 8 machine epsilons (2^-20 in f32,
+/// 2^-49 in f64).
+const REL_TOL: Real = 8.0 * Real::EPSILON;
 
 /// A point of the ray: its distance and position.
 #[derive(Clone, Copy, Debug)]

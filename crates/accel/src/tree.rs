@@ -1,6 +1,7 @@
 //! The node layout and the finished tree shared by the BSP and kd builders.
 
-use geometry::{Aabb, Real};
+use super::geo::{Aabb, Real, RealBits};
+use crate::TreeStats;
 
 /// The deepest tree any builder makes; the traversal stack holds one frame per level.
 pub const MAX_TREE_DEPTH: u32 = 60;
@@ -8,9 +9,9 @@ pub const MAX_TREE_DEPTH: u32 = 60;
 /// Tag of a leaf in the two low bits of [`Node::bits`] (0, 1, 2 name the split axis).
 const LEAF: u32 = 3;
 
-/// One tree node in 8 bytes, the layout of pbrt's and Havran's kd-trees.
+/// One tree node in 8 bytes (16 in the f64 build), the layout of pbrt's and Havran's kd-trees.
 ///
-/// - Inner node: `bits = (right_child << 2) | axis`, `data` = the split position as f32 bits.
+/// - Inner node: `bits = (right_child << 2) | axis`, `data` = the split position's bits.
 ///   The left child is always the next node in the array.
 /// - Leaf: `bits = (prim_count << 2) | 3`, `data` = offset of its first primitive index in
 ///   [`Tree::prim_indices`].
@@ -18,7 +19,7 @@ const LEAF: u32 = 3;
 #[repr(C)]
 pub struct Node {
     bits: u32,
-    data: u32,
+    data: RealBits,
 }
 
 impl Node {
@@ -34,7 +35,7 @@ impl Node {
         debug_assert!(count < (1 << 30));
         Node {
             bits: (count << 2) | LEAF,
-            data: first,
+            data: first as RealBits,
         }
     }
 
@@ -73,27 +74,12 @@ impl Node {
         if self.is_leaf() {
             Node {
                 bits: self.bits,
-                data: self.data + prim_base,
+                data: self.data + prim_base as RealBits,
             }
         } else {
             Node::inner(self.axis(), self.split(), self.right_child() + node_base)
         }
     }
-}
-
-/// Figures describing a built tree (all zero for brute force).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct TreeStats {
-    pub nodes: usize,
-    pub leaves: usize,
-    pub empty_leaves: usize,
-    pub max_depth: u32,
-    /// Primitive references in leaves (a primitive in several leaves counts several times).
-    pub references: usize,
-    /// Mean number of primitives in a non-empty leaf.
-    pub avg_leaf_prims: f64,
-    /// The tree's SAH cost: `sum_inner C_T S(n)/S(root) + sum_leaf C_I N S(n)/S(root)`.
-    pub sah_cost: f64,
 }
 
 /// Nodes and leaf primitive lists as a builder produces them, before they become a [`Tree`].
@@ -266,7 +252,7 @@ pub(crate) const PARALLEL_MIN_PRIMS: usize = 4096;
 /// The primitives a tree is built over, ascending, with their bounds, and the union of those
 /// bounds (the empty box for an empty set). Primitives with empty or NaN bounds are left out:
 /// they are never hit.
-pub(crate) fn bounded_items<S: crate::PrimitiveSet + ?Sized>(
+pub(crate) fn bounded_items<S: super::PrimitiveSet + ?Sized>(
     prims: &S,
 ) -> (Vec<(u32, Aabb)>, Aabb) {
     let items: Vec<(u32, Aabb)> = (0..prims.len() as u32)

@@ -1,4 +1,4 @@
-use crate::{Ray, Real, Vec3};
+use super::{Ray, Real, Vec3};
 
 /// An axis-aligned box, closed on all sides. The empty box has `min > max`.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -5,76 +5,110 @@
 //! and the [`Primitive`] trait (bounds, bounds clipped to a box, intersection) through which the
 //! acceleration structures see primitives.
 //!
+//! # Two precisions, one source
+//! Every type exists in single precision ([`single`], re-exported at the crate root: the
+//! default) and in double precision ([`double`]). Both modules are compiled from the same source
+//! files with different [`Real`]/[`Vec3`] aliases, so the f64 path cannot drift from the f32
+//! path. The unit tests next to the code are written for f32 and run on [`single`]; the
+//! integration tests (`tests/` of the workspace) exercise [`double`].
+//!
 //! It must not know about trees, shading, scenes or files.
 
-mod aabb;
-mod offset;
-mod ray;
-mod sphere;
-mod triangle;
+/// Declares one precision's geometry from the shared source files.
+macro_rules! geometry_in_precision {
+    ($real:ty, $vec:ty, $bits:ty) => {
+        /// The scalar of all geometry in this precision.
+        pub type Real = $real;
+        /// The 3-vector of all geometry in this precision.
+        pub type Vec3 = $vec;
+        /// The unsigned integer with the bits of one [`Real`] (for total orders and ulp steps).
+        pub type RealBits = $bits;
 
-pub use aabb::Aabb;
-pub use offset::offset_ray_origin;
-pub use ray::Ray;
-pub use sphere::Sphere;
-pub use triangle::{clip_polygon_bounds, Triangle};
+        // Each precision compiles the same files: the duplication is the point, and widening
+        // conversions to f64 (or casts to RealBits) are no-ops in the f64 build.
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "aabb.rs"]
+        mod aabb;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "hit.rs"]
+        mod hit;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "offset.rs"]
+        mod offset;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "ray.rs"]
+        mod ray;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "sphere.rs"]
+        mod sphere;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "triangle.rs"]
+        mod triangle;
 
-/// The scalar of all geometry. One alias, so that a double-precision build is a local change.
-pub type Real = f32;
-/// The 3-vector of all geometry (12 bytes in f32: primitives stay small).
-pub type Vec3 = glam::Vec3;
+        pub use aabb::Aabb;
+        pub use hit::{Hit, PrimHit, Primitive};
+        pub use offset::offset_ray_origin;
+        pub use ray::Ray;
+        pub use sphere::Sphere;
+        pub use triangle::{clip_polygon_bounds, Triangle};
 
-/// A ray/primitive intersection as a primitive reports it: distance and surface parameters.
-///
-/// For triangles `u` and `v` are the barycentric weights of the second and third vertex; for
-/// spheres they are unused (0).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PrimHit {
-    pub t: Real,
-    pub u: Real,
-    pub v: Real,
-}
-
-/// The nearest hit of a ray in a set of primitives: a [`PrimHit`] plus the primitive's index.
-///
-/// Hits are ordered by `(t, prim)`: of two hits at the same distance the lower index wins, which
-/// makes the nearest hit unique and independent of the order in which primitives are tested.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Hit {
-    pub t: Real,
-    pub prim: u32,
-    pub u: Real,
-    pub v: Real,
-}
-
-impl Hit {
-    /// Attaches a primitive index to a primitive's hit.
-    #[inline]
-    pub fn new(prim: u32, h: PrimHit) -> Self {
-        Hit {
-            t: h.t,
-            prim,
-            u: h.u,
-            v: h.v,
+        /// Rounds a double-precision vector (as scenes store them) to this precision.
+        #[inline]
+        #[allow(clippy::unnecessary_cast)]
+        pub fn vec3_from_f64(v: glam::DVec3) -> Vec3 {
+            <$vec>::new(v.x as $real, v.y as $real, v.z as $real)
         }
-    }
 
-    /// True if `self` is nearer than `other` in the `(t, prim)` order.
-    #[inline]
-    pub fn is_before(&self, other: &Hit) -> bool {
-        self.t < other.t || (self.t == other.t && self.prim < other.prim)
-    }
+        /// A single-precision vector in this precision (exact).
+        #[inline]
+        #[allow(clippy::unnecessary_cast)]
+        pub fn vec3_from_f32(v: glam::Vec3) -> Vec3 {
+            <$vec>::new(v.x as $real, v.y as $real, v.z as $real)
+        }
+
+        /// A vector of this precision in f64 (exact).
+        #[inline]
+        #[allow(clippy::unnecessary_cast)]
+        pub fn vec3_to_f64(v: Vec3) -> glam::DVec3 {
+            glam::DVec3::new(v.x as f64, v.y as f64, v.z as f64)
+        }
+
+        /// A vector of this precision rounded to f32 (colours and film are f32 in both).
+        #[inline]
+        #[allow(clippy::unnecessary_cast)]
+        pub fn vec3_to_f32(v: Vec3) -> glam::Vec3 {
+            glam::Vec3::new(v.x as f32, v.y as f32, v.z as f32)
+        }
+    };
 }
 
-/// What an acceleration structure needs of a primitive, and nothing more.
-pub trait Primitive {
-    /// The primitive's axis-aligned bounds.
-    fn bounds(&self) -> Aabb;
+pub mod single;
 
-    /// Bounds of the part of the primitive inside `cell`, never smaller than that part (it may
-    /// be larger). Empty when the primitive certainly does not meet the cell.
-    fn clipped_bounds(&self, cell: &Aabb) -> Aabb;
+#[cfg(not(test))]
+pub mod double;
 
-    /// The nearest intersection with `0 < t <= t_max`, if any.
-    fn intersect(&self, ray: &Ray, t_max: Real) -> Option<PrimHit>;
-}
+pub use single::*;

@@ -1,4 +1,4 @@
-use crate::{Real, Vec3};
+use super::{Real, RealBits, Vec3};
 
 /// Moves a hit point off its surface for a secondary ray, after Wächter and Binder, "A Fast and
 /// Robust Method for Avoiding Self-Intersection", Ray Tracing Gems, ch. 6 (2019).
@@ -12,16 +12,24 @@ use crate::{Real, Vec3};
 /// Needs no epsilon tuned per scene; valid for `n` of any length (only its direction is used
 /// through the sign and relative magnitude of its components).
 pub fn offset_ray_origin(p: Vec3, n: Vec3) -> Vec3 {
-    // The constants of the chapter, for f32.
+    // The chapter's constants are for f32: 256 ulps, and 2^-16 absolute within 1/32 of the
+    // origin. In f64 the same 256 ulps are kept and the absolute step shrinks by the same factor
+    // as the ulp of 1/32 (2^-29), so both precisions offset by the same number of ulps.
     const ORIGIN: Real = 1.0 / 32.0;
-    const FLOAT_SCALE: Real = 1.0 / 65536.0;
+    const FLOAT_SCALE: Real = if Real::MANTISSA_DIGITS > 24 {
+        1.0 / 35184372088832.0 // 2^-45
+    } else {
+        1.0 / 65536.0 // 2^-16
+    };
     const INT_SCALE: Real = 256.0;
     let n = n.normalize_or_zero();
     let mut out = p;
     for k in 0..3 {
-        let of_i = (INT_SCALE * n[k]) as i32;
-        let bits = p[k].to_bits() as i32;
-        let moved = f32::from_bits((if p[k] < 0.0 { bits - of_i } else { bits + of_i }) as u32);
+        // Signed arithmetic on the bits: a step of `of_i` ulps away from zero or towards it.
+        let of_i = (INT_SCALE * n[k]) as i64;
+        let bits = p[k].to_bits() as i64;
+        let moved =
+            Real::from_bits((if p[k] < 0.0 { bits - of_i } else { bits + of_i }) as RealBits);
         out[k] = if p[k].abs() < ORIGIN {
             p[k] + FLOAT_SCALE * n[k]
         } else {

@@ -1,4 +1,4 @@
-use crate::{Real, Vec3};
+use super::{Real, Vec3};
 
 /// A ray `origin + t * dir`, with the per-ray constants that the intersection tests share.
 ///

@@ -1,4 +1,4 @@
-use crate::{Aabb, PrimHit, Primitive, Ray, Real, Vec3};
+use super::{Aabb, PrimHit, Primitive, Ray, Real, Vec3};
 
 /// An analytic sphere (16 bytes in f32).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,4 +1,4 @@
-use crate::{Aabb, PrimHit, Primitive, Ray, Real, Vec3};
+use super::{Aabb, PrimHit, Primitive, Ray, Real, Vec3};
 
 /// A triangle given by its three vertices (36 bytes in f32).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -44,14 +44,15 @@ impl Triangle {
         let mut u = cx * by - cy * bx;
         let mut v = ax * cy - ay * cx;
         let mut w = bx * ay - by * ax;
-        if u == 0.0 || v == 0.0 || w == 0.0 {
+        // (In the f64 build the recomputation would repeat the same arithmetic: skipped.)
+        if Real::MANTISSA_DIGITS < f64::MANTISSA_DIGITS && (u == 0.0 || v == 0.0 || w == 0.0) {
             let (ax, ay, bx, by, cx, cy) = (
-                f64::from(ax),
-                f64::from(ay),
-                f64::from(bx),
-                f64::from(by),
-                f64::from(cx),
-                f64::from(cy),
+                widen(ax),
+                widen(ay),
+                widen(bx),
+                widen(by),
+                widen(cx),
+                widen(cy),
             );
             u = (cx * by - cy * bx) as Real;
             v = (ax * cy - ay * cx) as Real;
@@ -207,6 +208,12 @@ impl Primitive for Triangle {
     fn intersect(&self, ray: &Ray, t_max: Real) -> Option<PrimHit> {
         self.intersect_watertight(ray, t_max)
     }
+}
+
+/// A coordinate in f64 for the exact-zero fallback (a no-op cast in the f64 build).
+#[inline]
+fn widen(x: Real) -> f64 {
+    x as f64
 }
 
 #[cfg(test)]

@@ -1,19 +1,7 @@
 //! The pinhole camera, with the peers' conventions for pixel rays.
 
-use geometry::{Aabb, Ray, Real, Vec3};
-
-/// Why a camera cannot be set up.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum CameraError {
-    #[error("camera 'from' and 'at' coincide or are not finite (from {from:?}, at {at:?})")]
-    NoViewDirection { from: Vec3, at: Vec3 },
-    #[error("camera field of view {0} degrees is not in (0, 180)")]
-    FieldOfView(Real),
-    #[error("the scene's bounds {min:?}..{max:?} are too large to frame with a camera")]
-    Unframable { min: Vec3, max: Vec3 },
-    #[error("image size {width}x{height}: both must be positive")]
-    ImageSize { width: u32, height: u32 },
-}
+use super::geo::{self, vec3_from_f32, vec3_to_f64, Aabb, Ray, Real, Vec3};
+use crate::CameraError;
 
 /// The field of view used when a scene has no camera (degrees, vertical).
 pub const FRAMING_FOV_Y_DEG: Real = 45.0;
@@ -57,10 +45,13 @@ impl Camera {
         }
         let d = at - from;
         if !d.is_finite() || !from.is_finite() || d.length_squared() == 0.0 {
-            return Err(CameraError::NoViewDirection { from, at });
+            return Err(CameraError::NoViewDirection {
+                from: vec3_to_f64(from),
+                at: vec3_to_f64(at),
+            });
         }
         if fov_y_deg.is_nan() || fov_y_deg <= 0.0 || fov_y_deg >= 180.0 {
-            return Err(CameraError::FieldOfView(fov_y_deg));
+            return Err(CameraError::FieldOfView(fov_y_deg as f64));
         }
         // Scaled before normalising, so that huge vectors do not overflow their squared length.
         let fwd = (d / d.abs().max_element()).normalize();
@@ -94,7 +85,14 @@ impl Camera {
 
     /// The camera of a scene file.
     pub fn from_scene(c: &scene::Camera, width: u32, height: u32) -> Result<Camera, CameraError> {
-        Camera::look_at(c.from, c.at, c.up, c.fov_y_deg, width, height)
+        Camera::look_at(
+            vec3_from_f32(c.from),
+            vec3_from_f32(c.at),
+            vec3_from_f32(c.up),
+            c.fov_y_deg as Real,
+            width,
+            height,
+        )
     }
 
     /// A camera for a scene without one: looking at the centre of `bounds` from the front
@@ -111,7 +109,7 @@ impl Camera {
             *bounds
         };
         // In f64: the extent of huge (but finite) f32 bounds would overflow.
-        let (lo, hi) = (b.min.as_dvec3(), b.max.as_dvec3());
+        let (lo, hi) = (vec3_to_f64(b.min), vec3_to_f64(b.max));
         let center = (lo + hi) * 0.5;
         let mut radius = 0.5 * (hi - lo).length();
         if radius <= 0.0 {
@@ -122,12 +120,12 @@ impl Camera {
         let half = th.min(th * aspect).atan();
         let dist = radius / half.sin();
         let dir = glam::DVec3::new(0.0, 0.5, 1.0).normalize();
-        let from = (center + dir * dist).as_vec3();
-        let at = center.as_vec3();
+        let from = geo::vec3_from_f64(center + dir * dist);
+        let at = geo::vec3_from_f64(center);
         if !from.is_finite() || from == at {
             return Err(CameraError::Unframable {
-                min: b.min,
-                max: b.max,
+                min: vec3_to_f64(b.min),
+                max: vec3_to_f64(b.max),
             });
         }
         Camera::look_at(from, at, Vec3::Y, FRAMING_FOV_Y_DEG, width, height)

@@ -1,12 +1,8 @@
-//! The [`Film`] and the parallel tile renderer.
+//! The [`Film`] and the render settings, the same in both precisions.
 
-use crate::stats::{RenderStats, Tally, WorkCounter};
-use crate::{Camera, Whitted, World};
-use accel::{Accel, NoCount, RayCounts};
-use geometry::{Real, Vec3};
-use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::Mutex;
+use crate::stats::RenderStats;
+use glam::Vec3;
+use std::sync::atomic::AtomicBool;
 
 /// Default number of mirror bounces after the primary ray (the paper's "third level").
 pub const DEFAULT_MAX_DEPTH: u32 = 3;
@@ -22,7 +18,7 @@ pub struct Settings {
     /// Mirror bounces after the primary ray (0: no reflection rays).
     pub max_depth: u32,
     /// Ambient term `K`: adds `K Kd C` at every hit (0 by default, like the peers).
-    pub ambient: Real,
+    pub ambient: f32,
     /// Tile edge in pixels, `1..=MAX_TILE_SIZE` (clamped).
     pub tile_size: u32,
     /// Count the accelerator's traversal steps and intersection tests
@@ -42,7 +38,7 @@ impl Default for Settings {
 }
 
 impl Settings {
-    fn tile(&self) -> u32 {
+    pub(crate) fn tile(&self) -> u32 {
         self.tile_size.clamp(1, MAX_TILE_SIZE)
     }
 
@@ -59,7 +55,7 @@ pub struct Control<'a> {
     /// Called after each finished tile with the number of tiles finished so far (from any
     /// thread; the numbers reach [`Settings::tile_count`] on a complete render).
     pub progress: Option<&'a (dyn Fn(usize) + Sync)>,
-    /// When set, tiles not yet started are skipped and [`render`] returns [`Cancelled`].
+    /// When set, tiles not yet started are skipped and [`render`](crate::render) returns [`Cancelled`].
     pub cancel: Option<&'a AtomicBool>,
 }
 
@@ -80,9 +76,9 @@ pub struct Cancelled;
 /// A linear RGB image in `f32`, row 0 at the top, unclamped.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Film {
-    width: u32,
+    pub(crate) width: u32,
     height: u32,
-    pixels: Vec<Vec3>,
+    pub(crate) pixels: Vec<Vec3>,
 }
 
 impl Film {
@@ -123,86 +119,4 @@ impl Film {
 pub struct Rendered {
     pub film: Film,
     pub stats: RenderStats,
-}
-
-/// Renders the image of `camera` (its width and height) with the Whitted integrator, in
-/// parallel over square tiles on the current rayon pool.
-///
-/// Each tile is traced into a stack buffer and copied into the film; no heap allocation happens
-/// per ray. Per-tile [`RenderStats`] are summed at the end. `accel` must have been built over
-/// `world`.
-pub fn render(
-    world: &World,
-    accel: &Accel,
-    camera: &Camera,
-    settings: &Settings,
-    control: Control<'_>,
-) -> Result<Rendered, Cancelled> {
-    if settings.count_work {
-        render_with::<RayCounts>(world, accel, camera, settings, control)
-    } else {
-        render_with::<NoCount>(world, accel, camera, settings, control)
-    }
-}
-
-fn render_with<C: WorkCounter + Send>(
-    world: &World,
-    accel: &Accel,
-    camera: &Camera,
-    settings: &Settings,
-    control: Control<'_>,
-) -> Result<Rendered, Cancelled> {
-    let (width, height) = (camera.width(), camera.height());
-    let tile = settings.tile();
-    let tiles_x = width.div_ceil(tile);
-    let tile_count = settings.tile_count(width, height);
-    let tracer = Whitted::new(world, accel, settings);
-    let film = Mutex::new(Film::new(width, height));
-    let done = AtomicUsize::new(0);
-
-    let stats = (0..tile_count)
-        .into_par_iter()
-        .map(|i| {
-            if control.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                return Err(Cancelled);
-            }
-            let x0 = (i as u32 % tiles_x) * tile;
-            let y0 = (i as u32 / tiles_x) * tile;
-            let x1 = (x0 + tile).min(width);
-            let y1 = (y0 + tile).min(height);
-            let tw = (x1 - x0) as usize;
-            let mut buf = [Vec3::ZERO; (MAX_TILE_SIZE * MAX_TILE_SIZE) as usize];
-            let mut tally = Tally::<C>::default();
-            for y in y0..y1 {
-                for x in x0..x1 {
-                    let ray = camera.ray(x, y);
-                    buf[(y - y0) as usize * tw + (x - x0) as usize] =
-                        tracer.trace(&ray, &mut tally);
-                }
-            }
-            {
-                // A poisoned lock only means another tile panicked; the pixels are still valid.
-                let mut f = film.lock().unwrap_or_else(|e| e.into_inner());
-                let w = f.width as usize;
-                for y in y0..y1 {
-                    let row = (y - y0) as usize * tw;
-                    let dst = y as usize * w + x0 as usize;
-                    f.pixels[dst..dst + tw].copy_from_slice(&buf[row..row + tw]);
-                }
-            }
-            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-            if let Some(p) = control.progress {
-                p(n);
-            }
-            Ok(tally.stats())
-        })
-        .try_reduce(RenderStats::default, |mut a, b| {
-            a += b;
-            Ok(a)
-        })?;
-
-    Ok(Rendered {
-        film: film.into_inner().unwrap_or_else(|e| e.into_inner()),
-        stats,
-    })
 }

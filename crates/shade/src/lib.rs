@@ -11,6 +11,11 @@
 //!   [`RenderStats`] (rays and hits by kind, traversal steps, intersection tests), progress
 //!   reports and cancellation through [`Control`].
 //!
+//! The world, camera, integrator and renderer exist in single precision ([`single`],
+//! re-exported at the crate root) and in double precision ([`double`]), compiled from the
+//! same source files over `geometry`'s and `accel`'s two precisions; radiance, the film,
+//! settings and statistics are f32 and shared. Unit tests run on [`single`].
+//!
 //! It must not know files, the command line or image formats: loading is `scene`'s job,
 //! encoding and writing images is `render`'s.
 //!
@@ -32,20 +37,85 @@
 //! assert!(out.film.get(4, 4).x > 0.5); // the lit sphere's centre
 //! ```
 
-mod camera;
+mod errors;
 mod film;
 mod stats;
-mod whitted;
-mod world;
 
-pub use camera::{Camera, CameraError, FRAMING_FOV_Y_DEG};
+pub use errors::{CameraError, WorldError};
 pub use film::{
-    render, Cancelled, Control, Film, Rendered, Settings, DEFAULT_MAX_DEPTH, DEFAULT_TILE_SIZE,
+    Cancelled, Control, Film, Rendered, Settings, DEFAULT_MAX_DEPTH, DEFAULT_TILE_SIZE,
     MAX_TILE_SIZE,
 };
 pub use stats::{ByKind, RenderStats, Tally, WorkCounter};
-pub use whitted::Whitted;
-pub use world::{light_intensity, PointLight, SurfacePoint, World, WorldError};
+
+/// Linear RGB radiance: f32 in both precisions (colours need no more).
+pub type Color = glam::Vec3;
+
+/// The intensity of light `color` in a scene of `light_count` lights, as the peers compute it:
+/// the light's colour (white when the file gives none) times `1/sqrt(light_count)`.
+///
+/// This is the SPD convention for renderers other than NFF's own. Note that the peers
+/// (`embree_whitted.c`, `nff2pov.py`) apply the `1/sqrt(n)` scale to coloured lights as well,
+/// and so does sahara, so that images compare pixel for pixel.
+pub fn light_intensity(color: Option<Color>, light_count: usize) -> Color {
+    let scale = if light_count == 0 {
+        1.0
+    } else {
+        1.0 / (light_count as f32).sqrt()
+    };
+    color.unwrap_or(Color::ONE) * scale
+}
+
+/// Declares one precision's world, camera, integrator and renderer from the shared source
+/// files over `geometry::$p` and `accel::$p`.
+macro_rules! shade_in_precision {
+    ($p:ident) => {
+        use ::accel::$p as acc;
+        use ::geometry::$p as geo;
+
+        // Each precision compiles the same files: the duplication is the point, and casts to
+        // the build's own scalar are no-ops in one of the two.
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "camera.rs"]
+        mod camera;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "render.rs"]
+        mod render;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "whitted.rs"]
+        mod whitted;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
+        #[path = "world.rs"]
+        mod world;
+
+        pub use camera::{Camera, FRAMING_FOV_Y_DEG};
+        pub use render::render;
+        pub use whitted::Whitted;
+        pub use world::{PointLight, SurfacePoint, World};
+    };
+}
+
+#[cfg(not(test))]
+pub mod double;
+pub mod single;
+
+pub use single::{render, Camera, PointLight, SurfacePoint, Whitted, World, FRAMING_FOV_Y_DEG};
 
 #[cfg(test)]
 mod tests;

@@ -1,10 +1,11 @@
 //! The Whitted integrator: hard shadows from point lights, Lambert plus Phong, mirror
 //! reflection, following the peers' shading (`embree_whitted.c`, `nff2pov.py`) term for term.
 
+use super::acc::{Accel, Counter};
+use super::geo::{offset_ray_origin, Ray, Real, Vec3};
+use super::World;
 use crate::stats::Tally;
-use crate::{Settings, World};
-use accel::{Accel, Counter};
-use geometry::{offset_ray_origin, Ray, Real, Vec3};
+use crate::{Color, Settings};
 
 /// Shadow rays stop this fraction short of the light, as the peers do, so that a light lying
 /// on a surface is not shadowed by that surface.
@@ -16,7 +17,7 @@ pub struct Whitted<'a> {
     world: &'a World,
     accel: &'a Accel,
     max_depth: u32,
-    ambient: Real,
+    ambient: f32,
 }
 
 impl<'a> Whitted<'a> {
@@ -41,11 +42,11 @@ impl<'a> Whitted<'a> {
     /// `max_depth` bounces were taken, `Ks` times the radiance along `R`. A miss is the
     /// background colour.
     #[inline]
-    pub fn trace<C: Counter>(&self, ray: &Ray, tally: &mut Tally<C>) -> Vec3 {
+    pub fn trace<C: Counter>(&self, ray: &Ray, tally: &mut Tally<C>) -> Color {
         self.radiance(ray, 0, tally)
     }
 
-    fn radiance<C: Counter>(&self, ray: &Ray, depth: u32, tally: &mut Tally<C>) -> Vec3 {
+    fn radiance<C: Counter>(&self, ray: &Ray, depth: u32, tally: &mut Tally<C>) -> Color {
         let w = self.world;
         let hit = self
             .accel
@@ -70,7 +71,7 @@ impl<'a> Whitted<'a> {
         let origin = offset_ray_origin(s.position, s.geometric_normal);
         let refl = ray.dir - n * (2.0 * ray.dir.dot(n));
 
-        let mut color = Vec3::ZERO;
+        let mut color = Color::ZERO;
         for light in w.lights() {
             let to_light = light.position - origin;
             let dist = to_light.length();
@@ -91,15 +92,16 @@ impl<'a> Whitted<'a> {
                 tally.hits.shadow += 1;
                 continue;
             }
-            let diffuse = m.color * (m.kd * ndl);
+            // Geometry in the build's precision, colour in f32.
+            let diffuse = m.color * (m.kd * ndl as f32);
             let mut spec = 0.0;
             if m.ks > 0.0 {
                 let rl = refl.dot(l);
                 if rl > 0.0 {
-                    spec = m.ks * rl.powf(m.shine);
+                    spec = m.ks * (rl as f32).powf(m.shine);
                 }
             }
-            color += light.intensity * (diffuse + Vec3::splat(spec));
+            color += light.intensity * (diffuse + Color::splat(spec));
         }
         if self.ambient != 0.0 {
             color += m.color * (self.ambient * m.kd);

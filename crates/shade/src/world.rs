@@ -1,64 +1,16 @@
 //! The [`World`]: a scene's primitives flattened for tracing, with compact shading data.
 
-use accel::PrimitiveSet;
-use geometry::{Aabb, Hit, Primitive, Ray, Real, Sphere, Triangle, Vec3};
+use super::acc::PrimitiveSet;
+use super::geo::{vec3_from_f32, Aabb, Hit, Primitive, Ray, Real, Sphere, Triangle, Vec3};
+use crate::{light_intensity, Color, WorldError};
 use scene::{Material, Scene};
-
-/// Why a [`Scene`] cannot become a [`World`]. Each variant names the offending element.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum WorldError {
-    #[error("mesh {mesh}: material {index} does not exist (the scene has {count} materials)")]
-    MeshMaterial {
-        mesh: usize,
-        index: u32,
-        count: usize,
-    },
-    #[error("sphere {sphere}: material {index} does not exist (the scene has {count} materials)")]
-    SphereMaterial {
-        sphere: usize,
-        index: u32,
-        count: usize,
-    },
-    #[error(
-        "mesh {mesh}, triangle {triangle}: vertex {index} does not exist (the mesh has {count} vertices)"
-    )]
-    VertexIndex {
-        mesh: usize,
-        triangle: usize,
-        index: u32,
-        count: usize,
-    },
-    #[error("mesh {mesh}: {normals} normals for {positions} vertices")]
-    NormalCount {
-        mesh: usize,
-        normals: usize,
-        positions: usize,
-    },
-    #[error("{count} primitives are more than the {max} a world can index")]
-    TooManyPrimitives { count: usize, max: usize },
-}
 
 /// A point light ready for shading: its position and its intensity, the scale of
 /// [`light_intensity`] already applied.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointLight {
     pub position: Vec3,
-    pub intensity: Vec3,
-}
-
-/// The intensity of light `color` in a scene of `light_count` lights, as the peers compute it:
-/// the light's colour (white when the file gives none) times `1/sqrt(light_count)`.
-///
-/// This is the SPD convention for renderers other than NFF's own. Note that the peers
-/// (`embree_whitted.c`, `nff2pov.py`) apply the `1/sqrt(n)` scale to coloured lights as well,
-/// and so does sahara, so that images compare pixel for pixel.
-pub fn light_intensity(color: Option<Vec3>, light_count: usize) -> Vec3 {
-    let scale = if light_count == 0 {
-        1.0
-    } else {
-        1.0 / (light_count as Real).sqrt()
-    };
-    color.unwrap_or(Vec3::ONE) * scale
+    pub intensity: Color,
 }
 
 /// Per-primitive material indices, two bytes each while the scene has at most 65 536 materials.
@@ -126,8 +78,8 @@ pub struct World {
     materials: Vec<Material>,
     lights: Vec<PointLight>,
     /// The lights' colours as given, for rescaling when lights are added.
-    light_colors: Vec<Option<Vec3>>,
-    background: Vec3,
+    light_colors: Vec<Option<Color>>,
+    background: Color,
     bounds: Aabb,
 }
 
@@ -183,14 +135,18 @@ impl World {
                             count: mesh.positions.len(),
                         })
                 };
-                triangles.push(Triangle::new(vertex(0)?, vertex(1)?, vertex(2)?));
+                triangles.push(Triangle::new(
+                    vec3_from_f32(vertex(0)?),
+                    vec3_from_f32(vertex(1)?),
+                    vec3_from_f32(vertex(2)?),
+                ));
                 mats.push(mesh.material);
                 if let Some(n) = &mesh.normals {
                     // Indices were checked against positions, which has the same length.
                     smooth_normals.push([
-                        n[tri[0] as usize],
-                        n[tri[1] as usize],
-                        n[tri[2] as usize],
+                        vec3_from_f32(n[tri[0] as usize]),
+                        vec3_from_f32(n[tri[1] as usize]),
+                        vec3_from_f32(n[tri[2] as usize]),
                     ]);
                 }
             }
@@ -216,7 +172,7 @@ impl World {
                     count: materials.len(),
                 });
             }
-            spheres.push(Sphere::new(s.center, s.radius));
+            spheres.push(Sphere::new(vec3_from_f32(s.center), s.radius as Real));
             mats.push(s.material);
         }
 
@@ -230,7 +186,7 @@ impl World {
             .lights
             .iter()
             .map(|l| PointLight {
-                position: l.position,
+                position: vec3_from_f32(l.position),
                 intensity: light_intensity(l.color, scene.lights.len()),
             })
             .collect();
@@ -285,11 +241,11 @@ impl World {
 
     /// Adds a point light (a scene without lights gets a headlight this way); the intensities
     /// of all lights are rescaled by [`light_intensity`] for the new count.
-    pub fn add_light(&mut self, position: Vec3, color: Option<Vec3>) {
+    pub fn add_light(&mut self, position: Vec3, color: Option<Color>) {
         self.light_colors.push(color);
         self.lights.push(PointLight {
             position,
-            intensity: Vec3::ZERO,
+            intensity: Color::ZERO,
         });
         let n = self.lights.len();
         for (l, c) in self.lights.iter_mut().zip(&self.light_colors) {
@@ -298,7 +254,7 @@ impl World {
     }
 
     /// The colour of rays that hit nothing.
-    pub fn background(&self) -> Vec3 {
+    pub fn background(&self) -> Color {
         self.background
     }
 
@@ -380,7 +336,7 @@ impl World {
 
     /// Geometric and shading normal of a triangle hit (not yet faced to the ray).
     #[inline]
-    fn triangle_normals(&self, tri: &geometry::Triangle, hit: &Hit) -> (Vec3, Vec3) {
+    fn triangle_normals(&self, tri: &Triangle, hit: &Hit) -> (Vec3, Vec3) {
         let ng = tri.normal().normalize_or_zero();
         let n = match self.vertex_normals(hit.prim) {
             Some(vn) => {

@@ -1,0 +1,3 @@
+//! The accelerators in double precision (over `geometry::double`).
+
+accel_in_precision!(double);

@@ -1,0 +1,109 @@
+use super::geo::{Hit, Ray, Real};
+use super::{BruteForce, BspTree, Counter, KdTree, NoCount, PrimitiveSet, Tree};
+use crate::{AccelKind, AccelParams, TreeStats};
+
+/// An accelerator chosen at run time.
+#[derive(Debug)]
+pub enum Accel {
+    None(BruteForce),
+    Bsp(BspTree),
+    Kd(KdTree),
+}
+
+impl Accel {
+    /// Builds the accelerator of `kind` over `prims` with default options.
+    pub fn build<S: PrimitiveSet + ?Sized>(kind: AccelKind, prims: &S) -> Self {
+        Self::build_with(kind, prims, &AccelParams::default())
+    }
+
+    /// Builds the accelerator of `kind` over `prims`.
+    pub fn build_with<S: PrimitiveSet + ?Sized>(
+        kind: AccelKind,
+        prims: &S,
+        params: &AccelParams,
+    ) -> Self {
+        match kind {
+            AccelKind::None => Accel::None(BruteForce::new(prims)),
+            AccelKind::Bsp => Accel::Bsp(BspTree::build(prims, &params.bsp)),
+            AccelKind::Kd => Accel::Kd(KdTree::build(prims, &params.kd)),
+        }
+    }
+
+    pub fn kind(&self) -> AccelKind {
+        match self {
+            Accel::None(_) => AccelKind::None,
+            Accel::Bsp(_) => AccelKind::Bsp,
+            Accel::Kd(_) => AccelKind::Kd,
+        }
+    }
+
+    /// The tree behind a BSP or kd accelerator.
+    pub fn tree(&self) -> Option<&Tree> {
+        match self {
+            Accel::None(_) => None,
+            Accel::Bsp(t) => Some(t.tree()),
+            Accel::Kd(t) => Some(t.tree()),
+        }
+    }
+
+    /// Bytes the accelerator keeps beyond the primitives: 8 per node, 4 per leaf reference.
+    pub fn memory_bytes(&self) -> usize {
+        self.tree().map_or(0, |t| {
+            std::mem::size_of_val(t.nodes()) + std::mem::size_of_val(t.prim_indices())
+        })
+    }
+
+    /// Node and leaf figures of the tree (all zero for brute force).
+    pub fn stats(&self) -> TreeStats {
+        self.tree().map(Tree::stats).unwrap_or_default()
+    }
+
+    /// The nearest hit with `0 < t <= t_max`, ties broken by the lower primitive index.
+    #[inline]
+    pub fn nearest<S: PrimitiveSet + ?Sized>(
+        &self,
+        prims: &S,
+        ray: &Ray,
+        t_max: Real,
+    ) -> Option<Hit> {
+        self.nearest_counted(prims, ray, t_max, &mut NoCount)
+    }
+
+    /// Whether any primitive is hit with `0 < t <= t_max` (shadow rays); stops at the first.
+    #[inline]
+    pub fn occluded<S: PrimitiveSet + ?Sized>(&self, prims: &S, ray: &Ray, t_max: Real) -> bool {
+        self.occluded_counted(prims, ray, t_max, &mut NoCount)
+    }
+
+    /// [`Accel::nearest`], counting traversal steps and intersection tests in `c`.
+    #[inline]
+    pub fn nearest_counted<S: PrimitiveSet + ?Sized, C: Counter>(
+        &self,
+        prims: &S,
+        ray: &Ray,
+        t_max: Real,
+        c: &mut C,
+    ) -> Option<Hit> {
+        match self {
+            Accel::None(b) => b.nearest(prims, ray, t_max, c),
+            Accel::Bsp(t) => t.tree().nearest(prims, ray, t_max, c),
+            Accel::Kd(t) => t.tree().nearest(prims, ray, t_max, c),
+        }
+    }
+
+    /// [`Accel::occluded`], counting traversal steps and intersection tests in `c`.
+    #[inline]
+    pub fn occluded_counted<S: PrimitiveSet + ?Sized, C: Counter>(
+        &self,
+        prims: &S,
+        ray: &Ray,
+        t_max: Real,
+        c: &mut C,
+    ) -> bool {
+        match self {
+            Accel::None(b) => b.occluded(prims, ray, t_max, c),
+            Accel::Bsp(t) => t.tree().occluded(prims, ray, t_max, c),
+            Accel::Kd(t) => t.tree().occluded(prims, ray, t_max, c),
+        }
+    }
+}

@@ -1,0 +1,92 @@
+//! The parallel tile renderer.
+
+use super::acc::{Accel, NoCount, RayCounts};
+use super::{Camera, Whitted, World};
+use crate::stats::{RenderStats, Tally, WorkCounter};
+use crate::{Cancelled, Control, Film, Rendered, Settings, MAX_TILE_SIZE};
+use glam::Vec3;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// Renders the image of `camera` (its width and height) with the Whitted integrator, in
+/// parallel over square tiles on the current rayon pool.
+///
+/// Each tile is traced into a stack buffer and copied into the film; no heap allocation happens
+/// per ray. Per-tile [`RenderStats`] are summed at the end. `accel` must have been built over
+/// `world`.
+pub fn render(
+    world: &World,
+    accel: &Accel,
+    camera: &Camera,
+    settings: &Settings,
+    control: Control<'_>,
+) -> Result<Rendered, Cancelled> {
+    if settings.count_work {
+        render_with::<RayCounts>(world, accel, camera, settings, control)
+    } else {
+        render_with::<NoCount>(world, accel, camera, settings, control)
+    }
+}
+
+fn render_with<C: WorkCounter + Send>(
+    world: &World,
+    accel: &Accel,
+    camera: &Camera,
+    settings: &Settings,
+    control: Control<'_>,
+) -> Result<Rendered, Cancelled> {
+    let (width, height) = (camera.width(), camera.height());
+    let tile = settings.tile();
+    let tiles_x = width.div_ceil(tile);
+    let tile_count = settings.tile_count(width, height);
+    let tracer = Whitted::new(world, accel, settings);
+    let film = Mutex::new(Film::new(width, height));
+    let done = AtomicUsize::new(0);
+
+    let stats = (0..tile_count)
+        .into_par_iter()
+        .map(|i| {
+            if control.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                return Err(Cancelled);
+            }
+            let x0 = (i as u32 % tiles_x) * tile;
+            let y0 = (i as u32 / tiles_x) * tile;
+            let x1 = (x0 + tile).min(width);
+            let y1 = (y0 + tile).min(height);
+            let tw = (x1 - x0) as usize;
+            let mut buf = [Vec3::ZERO; (MAX_TILE_SIZE * MAX_TILE_SIZE) as usize];
+            let mut tally = Tally::<C>::default();
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    let ray = camera.ray(x, y);
+                    buf[(y - y0) as usize * tw + (x - x0) as usize] =
+                        tracer.trace(&ray, &mut tally);
+                }
+            }
+            {
+                // A poisoned lock only means another tile panicked; the pixels are still valid.
+                let mut f = film.lock().unwrap_or_else(|e| e.into_inner());
+                let w = f.width as usize;
+                for y in y0..y1 {
+                    let row = (y - y0) as usize * tw;
+                    let dst = y as usize * w + x0 as usize;
+                    f.pixels[dst..dst + tw].copy_from_slice(&buf[row..row + tw]);
+                }
+            }
+            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+            if let Some(p) = control.progress {
+                p(n);
+            }
+            Ok(tally.stats())
+        })
+        .try_reduce(RenderStats::default, |mut a, b| {
+            a += b;
+            Ok(a)
+        })?;
+
+    Ok(Rendered {
+        film: film.into_inner().unwrap_or_else(|e| e.into_inner()),
+        stats,
+    })
+}
