@@ -45,7 +45,7 @@ fn uv_sphere(center: Vec3, r: f32, rings: u32, segments: u32) -> Mesh {
         }
     }
     Mesh {
-        positions,
+        positions: positions.iter().map(|p| p.as_dvec3()).collect(),
         normals: None,
         triangles,
         material: 0,
@@ -56,7 +56,7 @@ fn scene_with(meshes: Vec<Mesh>, light: Vec3) -> Scene {
     Scene {
         background: BACKGROUND,
         lights: vec![Light {
-            position: light,
+            position: light.into(),
             color: None,
         }],
         materials: vec![Material::default()],
@@ -142,7 +142,7 @@ fn a_closed_mesh_of_100k_triangles_leaks_no_ray() {
 fn many_coincident_triangles_build_bounded_trees() {
     // 100 000 copies of one triangle: no plane separates them; both builders must stop.
     let tri = Mesh {
-        positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+        positions: vec![glam::DVec3::ZERO, glam::DVec3::X, glam::DVec3::Y],
         normals: None,
         triangles: vec![[0, 1, 2]; 100_000],
         material: 0,

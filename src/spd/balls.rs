@@ -68,8 +68,8 @@ fn flake(
     levels: u32,
 ) {
     out.push(SphereDesc {
-        center: center.f32(),
-        radius: radius as f32,
+        center: center.dvec(),
+        radius,
         material: 1,
     });
     if levels == 0 {

@@ -40,9 +40,14 @@ impl V3 {
         self * (1.0 / self.length())
     }
 
-    /// The nearest `f32` vector (what the scene stores).
-    pub fn f32(self) -> geometry::Vec3 {
-        geometry::Vec3::new(self.x as f32, self.y as f32, self.z as f32)
+    /// The vector as the scene stores positions (f64).
+    pub fn dvec(self) -> glam::DVec3 {
+        glam::DVec3::new(self.x, self.y, self.z)
+    }
+
+    /// The nearest `f32` vector (colours and normals).
+    pub fn f32(self) -> glam::Vec3 {
+        glam::Vec3::new(self.x as f32, self.y as f32, self.z as f32)
     }
 }
 

@@ -10,7 +10,7 @@
 //! | tree | 180182 | 0 | 7 | [`tree`]`(`[`TREE_SIZE_FACTOR`]`)` |
 //! | balls | 2 | 597871 | 3 | [`balls`]`(`[`BALLS_SIZE_FACTOR`]`)` |
 //!
-//! Everything is computed in `f64` and stored as `f32`; the same call gives the same [`Scene`]
+//! Everything is computed in `f64` and stored as f64 positions (f32 colours and normals); the same call gives the same [`Scene`]
 //! (and so the same NFF bytes through [`scene::nff::write`]) on every run. The smaller size factors
 //! of [`balls`] and [`tree`] follow SPD's formulas and keep tests quick. [`PAPER_SCENES`] lists
 //! the three scenes with their Table 1 counts, for `cargo xtask scenes`, the tests and the benches.
@@ -146,18 +146,18 @@ fn material(f: [f32; 8]) -> Material {
 fn empty_scene(view: View, background: V3, lights: &[V3]) -> Scene {
     Scene {
         camera: Some(Camera {
-            from: view.from.f32(),
-            at: view.at.f32(),
-            up: view.up.f32(),
-            fov_y_deg: view.angle_deg as f32,
-            hither: view.hither as f32,
+            from: view.from.dvec(),
+            at: view.at.dvec(),
+            up: view.up.dvec(),
+            fov_y_deg: view.angle_deg,
+            hither: view.hither,
         }),
         resolution: Some((RESOLUTION, RESOLUTION)),
         background: background.f32(),
         lights: lights
             .iter()
             .map(|p| Light {
-                position: p.f32(),
+                position: p.dvec(),
                 color: None,
             })
             .collect(),
@@ -256,7 +256,7 @@ impl MeshBuilder {
 
     fn finish(self, material: u32) -> Mesh {
         Mesh {
-            positions: self.positions.iter().map(|p| p.f32()).collect(),
+            positions: self.positions.iter().map(|p| p.dvec()).collect(),
             normals: self.normals.map(|n| n.iter().map(|v| v.f32()).collect()),
             triangles: self.triangles,
             material,

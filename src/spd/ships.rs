@@ -260,8 +260,8 @@ struct Built {
 impl Fleet {
     fn sphere(&mut self, center: V3, radius: f64, material: u32) {
         self.spheres.push(SphereDesc {
-            center: center.f32(),
-            radius: radius as f32,
+            center: center.dvec(),
+            radius,
             material,
         });
     }

@@ -1,7 +1,7 @@
 use super::*;
-use geometry::Vec3;
+use glam::DVec3;
 
-fn close(a: Vec3, b: Vec3, tol: f32) -> bool {
+fn close(a: DVec3, b: DVec3, tol: f64) -> bool {
     (a - b).abs().max_element() <= tol
 }
 
@@ -85,17 +85,17 @@ fn balls_counts_follow_the_formula_and_the_check_values_hold() {
     }
     let s = balls(2);
     // SPD-SCENES.md: written depth first, the root's first child and its first child.
-    assert_eq!(s.spheres[0].center, Vec3::ZERO);
+    assert_eq!(s.spheres[0].center, DVec3::ZERO);
     assert_eq!(s.spheres[0].radius, 0.5);
     assert!(close(
         s.spheres[1].center,
-        Vec3::new(0.272166, 0.272166, 0.544331),
+        DVec3::new(0.272166, 0.272166, 0.544331),
         1e-6
     ));
     assert!((s.spheres[1].radius - 0.166667).abs() < 1e-6);
     assert!(close(
         s.spheres[2].center,
-        Vec3::new(0.420314, 0.420314, 0.618405),
+        DVec3::new(0.420314, 0.420314, 0.618405),
         1e-6
     ));
     assert!((s.spheres[2].radius - 0.0555556).abs() < 1e-7);
@@ -107,9 +107,9 @@ fn balls_counts_follow_the_formula_and_the_check_values_hold() {
     }
     // The floor and the view of SPD.
     let cam = s.camera.unwrap();
-    assert_eq!(cam.from, Vec3::new(2.1, 1.3, 1.7));
+    assert_eq!(cam.from, DVec3::new(2.1, 1.3, 1.7));
     assert_eq!(cam.hither, 0.01);
-    assert_eq!(s.background, Vec3::new(0.078, 0.361, 0.753));
+    assert_eq!(s.background, glam::Vec3::new(0.078, 0.361, 0.753));
     assert_eq!(s.materials[s.spheres[0].material as usize].ks, 0.5);
     let floor = &s.meshes[0];
     assert!(floor
@@ -153,14 +153,14 @@ fn tree_counts_follow_the_formula_and_the_check_value_holds() {
     }
     let b = tree_branches(3);
     assert_eq!(b.len(), 15);
-    assert_eq!(b[0].base, Vec3::ZERO);
-    assert_eq!(b[0].apex, Vec3::Z);
+    assert_eq!(b[0].base, DVec3::ZERO);
+    assert_eq!(b[0].apex, DVec3::Z);
     assert!((b[0].base_radius - 0.15).abs() < 1e-7);
     // SPD-SCENES.md: the first child of the trunk (to the digits given: 1 + 0.65 cos 40° is
     // 1.4979288).
-    assert!(close(b[1].base, Vec3::new(0.0, 0.0, 1.0), 1e-6));
+    assert!(close(b[1].base, DVec3::new(0.0, 0.0, 1.0), 1e-6));
     assert!((b[1].base_radius - 0.1005).abs() < 1e-7);
-    assert!(close(b[1].apex, Vec3::new(0.417812, 0.0, 1.49793), 5e-6));
+    assert!(close(b[1].apex, DVec3::new(0.417812, 0.0, 1.49793), 5e-6));
     assert!((b[1].apex.x - 0.417812).abs() < 1e-6);
     assert!((b[1].apex_radius - 0.067335).abs() < 1e-7);
     // Children start where their parent ends.
@@ -188,7 +188,7 @@ fn tree_counts_follow_the_formula_and_the_check_value_holds() {
         assert!(((p - b[1].apex).length() - b[1].apex_radius).abs() < 1e-5);
     }
     let cam = s.camera.unwrap();
-    assert_eq!(cam.from, Vec3::new(4.5, 0.4, 2.0));
+    assert_eq!(cam.from, DVec3::new(4.5, 0.4, 2.0));
     assert_eq!(cam.hither, 1.0);
     // Nothing reflects.
     assert!(s.materials.iter().all(|m| m.ks == 0.0));
@@ -209,7 +209,7 @@ fn ships_has_the_papers_counts_and_a_mirror_sea() {
         .skip(1)
         .flat_map(|m| &m.positions)
         .map(|p| p.z)
-        .fold(f32::INFINITY, f32::min);
+        .fold(f64::INFINITY, f64::min);
     assert!((-2.0..0.0).contains(&lowest));
     // The camera looks down a little, at the fleet.
     let cam = s.camera.unwrap();

@@ -17,7 +17,7 @@
 
 use super::math::{v3, Affine, M3, V3};
 use super::{empty_scene, ground_square, material, MeshBuilder, View, SPD_BACKGROUND};
-use geometry::Vec3;
+use glam::DVec3;
 use scene::Scene;
 
 /// The paper's size factor: `2^12 - 1 = 4095` branches.
@@ -44,10 +44,10 @@ pub fn tree_branch_count(size_factor: u32) -> usize {
 /// `apex_radius`); the joint sphere is centred on `apex` with radius `apex_radius`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Branch {
-    pub base: Vec3,
-    pub base_radius: f32,
-    pub apex: Vec3,
-    pub apex_radius: f32,
+    pub base: DVec3,
+    pub base_radius: f64,
+    pub apex: DVec3,
+    pub apex_radius: f64,
 }
 
 /// A branch in double precision: its frame and scale.
@@ -118,10 +118,10 @@ pub fn tree_branches(size_factor: u32) -> Vec<Branch> {
     frames(size_factor)
         .iter()
         .map(|f| Branch {
-            base: f.base().f32(),
-            base_radius: f.base_radius() as f32,
-            apex: f.apex().f32(),
-            apex_radius: f.apex_radius() as f32,
+            base: f.base().dvec(),
+            base_radius: f.base_radius(),
+            apex: f.apex().dvec(),
+            apex_radius: f.apex_radius(),
         })
         .collect()
 }

@@ -14,19 +14,23 @@
 //! targets.
 
 mod atomic;
+mod double;
 mod interrupt;
+mod job;
 mod output;
+mod single;
 mod stats;
 
-use accel::{Accel, AccelKind, AccelParams, BspParams, KdParams};
+use accel::{AccelKind, AccelParams, BspParams, KdParams, TreeStats};
 use anyhow::{anyhow, Context};
 use atomic::AtomicFile;
-use clap::Parser;
-use glam::Vec3;
+use clap::{Parser, ValueEnum};
+use glam::{DVec3, Vec3};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use job::{Outcome, Stages, Stop};
 use output::Format;
-use shade::{Camera, Control, Settings, World};
-use stats::{AccelSection, MemorySection, RenderSection, SceneSection, StatsFile};
+use shade::{Control, Settings};
+use stats::{AccelSection, RenderSection, SceneSection, StatsFile};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -43,6 +47,15 @@ const MAX_SIZE: u32 = 16384;
 const MAX_PIXELS: u64 = 1 << 27;
 /// The largest `--depth`: mirror bounces recurse on the stack.
 const MAX_DEPTH: u32 = 64;
+
+/// The precision of geometry, trees and intersection (`--precision`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Precision {
+    /// Single precision (f32): the default; smaller and faster.
+    F32,
+    /// Double precision (f64): for scenes far from the origin or at extreme scales.
+    F64,
+}
 
 /// Render a scene with sahara's Whitted ray tracer.
 #[derive(Debug, Parser)]
@@ -79,6 +92,11 @@ struct Args {
     /// slightly worse tree; the picture is the same).
     #[arg(long, default_value = "exact")]
     kd_build: accel::KdBuild,
+    /// Precision of geometry, trees and intersection: f32 (default; 8-byte tree nodes) or f64
+    /// (16-byte nodes, about twice the primitive memory; exact far from the origin and at
+    /// extreme scales, where f32 shows acne and holes). Colours are f32 either way.
+    #[arg(long, value_enum, default_value = "f32")]
+    precision: Precision,
     /// Image width [default: the scene's, else 1024; with --height only, the scene's aspect].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SIZE as i64))]
     width: Option<u32>,
@@ -123,25 +141,25 @@ struct Args {
 /// `--camera`: a look-at camera.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct CameraArg {
-    from: Vec3,
-    at: Vec3,
-    up: Vec3,
-    fov_y_deg: f32,
+    from: DVec3,
+    at: DVec3,
+    up: DVec3,
+    fov_y_deg: f64,
 }
 
 /// `--light`: a point light; `color` `None` is white.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct LightArg {
-    position: Vec3,
+    position: DVec3,
     color: Option<Vec3>,
 }
 
-/// Comma-separated finite numbers.
-fn parse_numbers(s: &str) -> Result<Vec<f32>, String> {
+/// Comma-separated finite numbers (in f64: positions keep what was typed).
+fn parse_numbers(s: &str) -> Result<Vec<f64>, String> {
     s.split(',')
         .map(|t| {
             let t = t.trim();
-            t.parse::<f32>()
+            t.parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| format!("'{t}' is not a finite number"))
@@ -157,9 +175,9 @@ fn parse_camera(s: &str) -> Result<CameraArg, String> {
         return Err(format!("{} numbers given; {WANT}", v.len()));
     }
     let c = CameraArg {
-        from: Vec3::new(v[0], v[1], v[2]),
-        at: Vec3::new(v[3], v[4], v[5]),
-        up: Vec3::new(v[6], v[7], v[8]),
+        from: DVec3::new(v[0], v[1], v[2]),
+        at: DVec3::new(v[3], v[4], v[5]),
+        up: DVec3::new(v[6], v[7], v[8]),
         fov_y_deg: v[9],
     };
     if c.from == c.at {
@@ -167,7 +185,7 @@ fn parse_camera(s: &str) -> Result<CameraArg, String> {
             "from and at are the same point: no view direction; {WANT}"
         ));
     }
-    if c.up == Vec3::ZERO {
+    if c.up == DVec3::ZERO {
         return Err(format!("the up vector is zero; {WANT}"));
     }
     if !(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0) {
@@ -184,11 +202,11 @@ fn parse_light(s: &str) -> Result<LightArg, String> {
                         components >= 0)";
     let v = parse_numbers(s).map_err(|e| format!("{e}; {WANT}"))?;
     let position = match v.len() {
-        3 | 6 => Vec3::new(v[0], v[1], v[2]),
+        3 | 6 => DVec3::new(v[0], v[1], v[2]),
         n => return Err(format!("{n} numbers given; {WANT}")),
     };
-    let color = (v.len() == 6).then(|| Vec3::new(v[3], v[4], v[5]));
-    if color.is_some_and(|c| c.min_element() < 0.0) {
+    let color = (v.len() == 6).then(|| Vec3::new(v[3] as f32, v[4] as f32, v[5] as f32));
+    if color.is_some_and(|c| c.min_element() < 0.0 || !c.is_finite()) {
         return Err(format!("a colour component is negative; {WANT}"));
     }
     Ok(LightArg { position, color })
@@ -296,21 +314,10 @@ fn load_message(e: &scene::LoadError) -> String {
     msg.replace(['\r', '\n'], " ")
 }
 
-/// Memory of primitives, shading data and tree.
-fn memory(world: &World, accel: &Accel) -> MemorySection {
-    MemorySection::new(
-        accel::PrimitiveSet::len(world),
-        world.primitive_bytes(),
-        world.shading_bytes(),
-        accel.memory_bytes(),
-    )
-}
-
 /// The accelerator's structure figures for the stats file (none for brute force).
-fn tree_figures(accel: &Accel) -> serde_json::Map<String, serde_json::Value> {
+fn tree_figures(tree: Option<&TreeStats>) -> serde_json::Map<String, serde_json::Value> {
     let mut m = serde_json::Map::new();
-    if accel.tree().is_some() {
-        let t = accel.stats();
+    if let Some(t) = tree {
         m.insert("nodes".into(), t.nodes.into());
         m.insert("leaves".into(), t.leaves.into());
         m.insert("empty_leaves".into(), t.empty_leaves.into());
@@ -320,6 +327,32 @@ fn tree_figures(accel: &Accel) -> serde_json::Map<String, serde_json::Value> {
         m.insert("sah_cost".into(), t.sah_cost.into());
     }
     m
+}
+
+fn precision_name(p: Precision) -> &'static str {
+    match p {
+        Precision::F32 => "f32",
+        Precision::F64 => "f64",
+    }
+}
+
+/// The spinner while loading and building, the bar while rendering.
+struct Progress<'a> {
+    spinner: &'a ProgressBar,
+    bar: &'a ProgressBar,
+}
+
+impl Stages for Progress<'_> {
+    fn building(&self, kind: AccelKind) {
+        self.spinner.set_message(format!("building {kind}"));
+    }
+
+    fn rendering(&self) {
+        self.spinner.finish_and_clear();
+        // From here on Ctrl-C cancels the render and the writes; the main thread cleans up.
+        interrupt::set_cooperative(true);
+        self.bar.reset_elapsed();
+    }
 }
 
 fn main() -> ExitCode {
@@ -401,38 +434,11 @@ fn run(args: &Args) -> Result<(), Failure> {
             })
             .collect();
     }
-    let setup = || -> anyhow::Result<(World, u32, u32, Camera)> {
-        // The size first: nothing of that size is allocated before it is checked.
-        let (width, height) =
-            image_size(args.width, args.height, scene.resolution).map_err(|e| anyhow!(e))?;
-        let world = World::new(&scene).map_err(|e| anyhow!("{}: {e}", args.scene.display()))?;
-        let camera = Camera::for_scene(scene.camera.as_ref(), &world.bounding_box(), width, height)
-            .map_err(|e| anyhow!("{}: {e}", args.scene.display()))?;
-        Ok((world, width, height, camera))
-    };
-    let (mut world, width, height, camera) = setup().map_err(|e| {
+    // The size first: nothing of that size is allocated before it is checked.
+    let (width, height) = image_size(args.width, args.height, scene.resolution).map_err(|e| {
         spinner.finish_and_clear();
-        Failure::Input(e)
+        Failure::Input(anyhow!(e))
     })?;
-    if world.lights().is_empty() {
-        // An unlit scene (OBJ and glTF files bring none) would render black.
-        world.add_light(camera.origin(), None);
-        if !args.quiet {
-            spinner.suspend(|| {
-                eprintln!(
-                    "warning: {}: the scene has no lights: added a white headlight at the camera",
-                    args.scene.display()
-                )
-            });
-        }
-    }
-
-    spinner.set_message(format!("building {}", args.accel));
-    let t_build = Instant::now();
-    let accel = Accel::build_with(args.accel, &world, &args.accel_params());
-    let build_s = t_build.elapsed().as_secs_f64();
-    spinner.finish_and_clear();
-
     let settings = Settings {
         max_depth: args.depth,
         ambient: args.ambient,
@@ -452,22 +458,47 @@ fn run(args: &Args) -> Result<(), Failure> {
         bar
     };
     let progress = |n: usize| bar.set_position(n as u64);
-    // From here on Ctrl-C cancels the render and the writes; the main thread cleans up.
-    interrupt::set_cooperative(true);
-    let t_render = Instant::now();
-    let rendered = shade::render(
-        &world,
-        &accel,
-        &camera,
-        &settings,
-        Control {
-            progress: Some(&progress),
-            cancel: Some(interrupt::flag()),
-        },
-    );
-    let render_s = t_render.elapsed().as_secs_f64();
+    let stages = Progress {
+        spinner: &spinner,
+        bar: &bar,
+    };
+    let control = Control {
+        progress: Some(&progress),
+        cancel: Some(interrupt::flag()),
+    };
+    let params = args.accel_params();
+    let outcome = match args.precision {
+        Precision::F32 => single::run(
+            &scene, width, height, args.accel, &params, &settings, &stages, control,
+        ),
+        Precision::F64 => double::run(
+            &scene, width, height, args.accel, &params, &settings, &stages, control,
+        ),
+    };
     bar.finish_and_clear();
-    let rendered = rendered.map_err(|e| Failure::Other(e.into()))?;
+    spinner.finish_and_clear();
+    let Outcome {
+        rendered,
+        build_seconds: build_s,
+        render_seconds: render_s,
+        kind,
+        tree,
+        memory: mem,
+        triangles,
+        spheres,
+        lights,
+        added_headlight,
+    } = outcome.map_err(|stop| match stop {
+        Stop::Setup(e) => Failure::Input(anyhow!("{}: {e}", args.scene.display())),
+        Stop::Cancelled(e) => Failure::Other(e.into()),
+    })?;
+    drop(scene);
+    if added_headlight && !args.quiet {
+        eprintln!(
+            "warning: {}: the scene has no lights: added a white headlight at the camera",
+            args.scene.display()
+        );
+    }
 
     // Both outputs are written to temporary files, then renamed over their targets: a failure
     // on the way leaves both previous files as they were.
@@ -483,17 +514,18 @@ fn run(args: &Args) -> Result<(), Failure> {
     if let Some(path) = &args.stats {
         let doc = StatsFile {
             scene: SceneSection {
-                triangles: world.triangle_count() as u64,
-                spheres: world.sphere_count() as u64,
-                lights: world.lights().len() as u64,
+                triangles: triangles as u64,
+                spheres: spheres as u64,
+                lights: lights as u64,
             },
             accel: AccelSection {
-                kind: accel.kind().name().to_string(),
+                kind: kind.name().to_string(),
                 build_seconds: build_s,
-                extra: tree_figures(&accel),
+                extra: tree_figures(tree.as_ref()),
             },
+            precision: precision_name(args.precision).to_string(),
             render: RenderSection::new(render_s, width, height, &rendered.stats),
-            memory: memory(&world, &accel),
+            memory: mem.clone(),
         };
         let f = (|| -> anyhow::Result<AtomicFile> {
             let text = serde_json::to_string_pretty(&doc).context("cannot encode statistics")?;
@@ -521,14 +553,13 @@ fn run(args: &Args) -> Result<(), Failure> {
         eprintln!(
             "scene {}: {} triangles, {} spheres, {} lights (loaded in {:.3} s)",
             args.scene.display(),
-            world.triangle_count(),
-            world.sphere_count(),
-            world.lights().len(),
+            triangles,
+            spheres,
+            lights,
             load_s
         );
-        let shape = match accel.tree() {
-            Some(_) => {
-                let t = accel.stats();
+        let shape = match &tree {
+            Some(t) => {
                 format!(
                     " ({} nodes, {} leaves, depth {}, {:.2} prims/leaf)",
                     t.nodes, t.leaves, t.max_depth, t.avg_leaf_prims
@@ -536,11 +567,11 @@ fn run(args: &Args) -> Result<(), Failure> {
             }
             None => String::new(),
         };
-        let mem = memory(&world, &accel);
         eprintln!(
-            "accel {}{shape}: built in {:.3} s; memory {:.1} MB, {:.1} bytes per primitive",
-            accel.kind().name(),
+            "accel {}{shape}: built in {:.3} s; {} memory {:.1} MB, {:.1} bytes per primitive",
+            kind.name(),
             build_s,
+            precision_name(args.precision),
             (mem.primitive_bytes + mem.shading_bytes + mem.accel_bytes) as f64 / 1e6,
             mem.bytes_per_primitive
         );
@@ -616,8 +647,8 @@ mod tests {
     #[test]
     fn camera_and_light_arguments() {
         let c = parse_camera("1, 2,3,0,0,0,0,1,0,45").unwrap();
-        assert_eq!(c.from, Vec3::new(1.0, 2.0, 3.0));
-        assert_eq!((c.at, c.up, c.fov_y_deg), (Vec3::ZERO, Vec3::Y, 45.0));
+        assert_eq!(c.from, DVec3::new(1.0, 2.0, 3.0));
+        assert_eq!((c.at, c.up, c.fov_y_deg), (DVec3::ZERO, DVec3::Y, 45.0));
         for (bad, says) in [
             ("1,2,3", "3 numbers given"),
             ("1,2,3,0,0,0,0,1,0,45,7", "11 numbers"),
@@ -636,7 +667,7 @@ mod tests {
         assert_eq!(
             parse_light("-1,2,3").unwrap(),
             LightArg {
-                position: Vec3::new(-1.0, 2.0, 3.0),
+                position: DVec3::new(-1.0, 2.0, 3.0),
                 color: None
             }
         );
@@ -662,7 +693,7 @@ mod tests {
             "--allow-outside-uris",
         ])
         .unwrap();
-        assert_eq!(a.camera.unwrap().from, Vec3::new(-1.0, -2.0, -3.0));
+        assert_eq!(a.camera.unwrap().from, DVec3::new(-1.0, -2.0, -3.0));
         assert_eq!(a.light.len(), 2);
         assert_eq!(a.light[1].color, Some(Vec3::Z));
         assert!(a.allow_outside_uris);

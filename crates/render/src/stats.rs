@@ -1,6 +1,7 @@
 //! The `--stats FILE.json` document.
 //!
 //! Shape: `{"scene": {"triangles", "spheres", "lights"}, "accel": {"kind", "build_seconds", ...},
+//! "precision": "f32" | "f64",
 //! "render": {"seconds", "width", "height", "rays": {"primary", "shadow", "reflection"},
 //! "hits": {...}, "traversal_steps", "intersection_tests"}, "memory": {"primitive_bytes",
 //! "shading_bytes", "accel_bytes", "bytes_per_primitive"}}`. The accel section takes any
@@ -14,12 +15,14 @@ use shade::{ByKind, RenderStats};
 pub struct StatsFile {
     pub scene: SceneSection,
     pub accel: AccelSection,
+    /// `f32` or `f64` (`--precision`).
+    pub precision: String,
     pub render: RenderSection,
     pub memory: MemorySection,
 }
 
 /// What the scene costs in memory, per part and per primitive (image and stacks excluded).
-#[derive(Debug, Serialize)]
+#[derive(Clone, Debug, Serialize)]
 pub struct MemorySection {
     /// Triangles (36 bytes) and spheres (16 bytes).
     pub primitive_bytes: u64,
@@ -126,11 +129,13 @@ mod tests {
                 build_seconds: 0.5,
                 extra,
             },
+            precision: "f64".into(),
             render: RenderSection::new(1.5, 4, 2, &RenderStats::default()),
             memory: MemorySection::new(5, 2 * 36 + 3 * 16, 10, 30),
         };
         let v = serde_json::to_value(&f).unwrap();
         assert_eq!(v["memory"]["primitive_bytes"], 120);
+        assert_eq!(v["precision"], "f64");
         assert_eq!(v["memory"]["bytes_per_primitive"], 32.0);
         assert_eq!(v["scene"]["spheres"], 3);
         assert_eq!(v["accel"]["kind"], "none");
@@ -138,7 +143,7 @@ mod tests {
         assert_eq!(v["render"]["width"], 4);
         assert_eq!(v["render"]["rays"]["reflection"], 0);
         assert_eq!(v["render"]["intersection_tests"], 0);
-        assert_eq!(v.as_object().unwrap().len(), 4);
+        assert_eq!(v.as_object().unwrap().len(), 5);
         assert_eq!(v["render"].as_object().unwrap().len(), 7);
     }
 }

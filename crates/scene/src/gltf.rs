@@ -133,7 +133,7 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Scene, LoadError> {
 ///   "buffers":[{{"byteLength":36,"uri":"data:application/octet-stream;base64,{b64}"}}]}}"#);
 /// let s = scene::gltf::parse(json.as_bytes(), "t.gltf".as_ref(), &Default::default()).unwrap();
 /// assert_eq!(s.triangle_count(), 1);
-/// assert_eq!(s.meshes[0].positions[1], glam::Vec3::new(1.0, 0.0, 5.0));
+/// assert_eq!(s.meshes[0].positions[1], glam::DVec3::new(1.0, 0.0, 5.0));
 /// ```
 pub fn parse(bytes: &[u8], path: &Path, options: &LoadOptions) -> Result<Scene, LoadError> {
     let mut warnings = Vec::new();
@@ -1020,11 +1020,15 @@ impl<'a> Loader<'a> {
         }
         let at = from + forward * from.length().max(1.0);
         let c = Camera {
-            from: from.as_vec3(),
-            at: at.as_vec3(),
-            up: up.as_vec3(),
-            fov_y_deg: fov as f32,
-            hither: if p.znear() > 0.0 { p.znear() } else { 0.0 },
+            from,
+            at,
+            up,
+            fov_y_deg: fov,
+            hither: if p.znear() > 0.0 {
+                p.znear().into()
+            } else {
+                0.0
+            },
         };
         if c.from.is_finite() && c.at.is_finite() && c.from != c.at {
             self.scene.camera = Some(c);
@@ -1047,7 +1051,7 @@ impl<'a> Loader<'a> {
                 "colour × intensity is not finite",
             ));
         }
-        let position = world.transform_point3(DVec3::ZERO).as_vec3();
+        let position = world.transform_point3(DVec3::ZERO);
         match light.kind() {
             Kind::Point | Kind::Spot { .. } => {
                 if matches!(light.kind(), Kind::Spot { .. }) {
@@ -1056,7 +1060,7 @@ impl<'a> Loader<'a> {
                 if !position.is_finite() {
                     return Err(self.err(
                         format!("light {} (node {node})", light.index()),
-                        "the position overflows single precision",
+                        "the position is not finite",
                     ));
                 }
                 self.scene.lights.push(Light {
@@ -1083,14 +1087,14 @@ impl<'a> Loader<'a> {
         let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
         for m in &self.scene.meshes {
             for p in &m.positions {
-                lo = lo.min(p.as_dvec3());
-                hi = hi.max(p.as_dvec3());
+                lo = lo.min(*p);
+                hi = hi.max(*p);
             }
         }
         let centre = (lo + hi) * 0.5;
         let radius = ((hi - lo).length() * 0.5).max(1e-3);
         for (dir, colour) in std::mem::take(&mut self.directional) {
-            let position = (centre - dir * radius * f64::from(DIRECTIONAL_DISTANCE)).as_vec3();
+            let position = centre - dir * radius * f64::from(DIRECTIONAL_DISTANCE);
             if position.is_finite() {
                 self.scene.lights.push(Light {
                     position,

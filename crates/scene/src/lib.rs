@@ -14,7 +14,7 @@
 //!
 //! [`load`] picks the loader by extension; [`load_with`] takes [`LoadOptions`].
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 mod error;
 mod files;
@@ -39,22 +39,26 @@ pub struct LoadOptions {
 }
 
 /// A pinhole camera as scene files describe it.
+///
+/// Positions and sizes are f64 throughout the scene description, so that a file's coordinates
+/// reach the renderer as written (up to f64) and the renderer's precision decides what is lost;
+/// colours and normals are f32.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
-    pub from: Vec3,
-    pub at: Vec3,
-    pub up: Vec3,
+    pub from: DVec3,
+    pub at: DVec3,
+    pub up: DVec3,
     /// Full field of view in degrees, measured vertically (NFF `angle`; square pixels).
-    pub fov_y_deg: f32,
+    pub fov_y_deg: f64,
     /// Distance of the near plane (NFF `hither`); parsed, kept, and not used for clipping.
-    pub hither: f32,
+    pub hither: f64,
 }
 
 /// A point light. `color` is `None` when the file gives none: the renderer then chooses the
 /// intensity (the SPD convention is white at 1/sqrt(number of lights)).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Light {
-    pub position: Vec3,
+    pub position: DVec3,
     pub color: Option<Vec3>,
 }
 
@@ -87,7 +91,7 @@ impl Default for Material {
 /// An indexed triangle mesh with one material.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
-    pub positions: Vec<Vec3>,
+    pub positions: Vec<DVec3>,
     /// Per-vertex shading normals, when the file has them (same length as `positions`).
     pub normals: Option<Vec<Vec3>>,
     /// Vertex indices, three per triangle, all `< positions.len()`.
@@ -99,8 +103,8 @@ pub struct Mesh {
 /// An analytic sphere.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SphereDesc {
-    pub center: Vec3,
-    pub radius: f32,
+    pub center: DVec3,
+    pub radius: f64,
     /// Index into [`Scene::materials`].
     pub material: u32,
 }

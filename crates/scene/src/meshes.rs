@@ -64,7 +64,7 @@ impl MeshSink {
                 let slot = &mut remap[k][i as usize];
                 if *slot == u32::MAX {
                     *slot = mesh.positions.len() as u32; // open_mesh left room for all
-                    mesh.positions.push(positions[i as usize]);
+                    mesh.positions.push(positions[i as usize].as_dvec3());
                     if let (Some(dst), Some(src)) = (&mut mesh.normals, normals) {
                         dst.push(src[i as usize]);
                     }
@@ -116,7 +116,14 @@ mod tests {
         // Each call copies the vertices it uses (calls do not share source arrays).
         assert_eq!(
             flat.positions,
-            vec![Vec3::X, Vec3::Y, Vec3::Z, Vec3::ONE, Vec3::X, Vec3::Y]
+            vec![
+                glam::DVec3::X,
+                glam::DVec3::Y,
+                glam::DVec3::Z,
+                glam::DVec3::ONE,
+                glam::DVec3::X,
+                glam::DVec3::Y
+            ]
         );
         assert_eq!(flat.triangles, vec![[0, 1, 2], [3, 4, 5]]);
         assert_eq!(s.meshes[2].material, 1);

@@ -287,11 +287,25 @@ impl Reader<'_> {
         )
     }
 
-    fn number(&mut self, stmt: Stmt, what: What) -> Result<f32, LoadError> {
+    /// A finite number in f64 (positions and sizes keep the file's precision).
+    fn number(&mut self, stmt: Stmt, what: What) -> Result<f64, LoadError> {
+        self.number_in::<f64>(stmt, what)
+    }
+
+    /// A number finite in f32 (colours and material weights).
+    fn number_f32(&mut self, stmt: Stmt, what: What) -> Result<f32, LoadError> {
+        self.number_in::<f32>(stmt, what)
+    }
+
+    fn number_in<F: std::str::FromStr + Finite>(
+        &mut self,
+        stmt: Stmt,
+        what: What,
+    ) -> Result<F, LoadError> {
         let Some(tok) = self.lex.next_token() else {
             return Err(self.end_of_file(stmt, format_args!("a number for {what}")));
         };
-        match tok.text.parse::<f32>() {
+        match tok.text.parse::<F>() {
             Ok(x) if x.is_finite() => Ok(x),
             Ok(_) => Err(self.error(
                 tok.line,
@@ -312,8 +326,8 @@ impl Reader<'_> {
         }
     }
 
-    fn vec3(&mut self, stmt: Stmt, what: What) -> Result<Vec3, LoadError> {
-        Ok(Vec3::new(
+    fn vec3(&mut self, stmt: Stmt, what: What) -> Result<DVec3, LoadError> {
+        Ok(DVec3::new(
             self.number(stmt, what.component("x"))?,
             self.number(stmt, what.component("y"))?,
             self.number(stmt, what.component("z"))?,
@@ -323,9 +337,9 @@ impl Reader<'_> {
     fn colour(&mut self, stmt: Stmt, what: &'static str) -> Result<Vec3, LoadError> {
         let what = What::new(what);
         Ok(Vec3::new(
-            self.number(stmt, what.component("red"))?,
-            self.number(stmt, what.component("green"))?,
-            self.number(stmt, what.component("blue"))?,
+            self.number_f32(stmt, what.component("red"))?,
+            self.number_f32(stmt, what.component("green"))?,
+            self.number_f32(stmt, what.component("blue"))?,
         ))
     }
 
@@ -551,20 +565,14 @@ impl Parser<'_> {
                 ),
             ));
         };
-        let dir = at.as_dvec3() - from.as_dvec3();
+        let dir = at - from;
         if dir == DVec3::ZERO {
             return Err(self.r.error(
                 line,
                 "expected distinct `from` and `at` points in the viewpoint block".to_owned(),
             ));
         }
-        if up
-            .as_dvec3()
-            .normalize_or_zero()
-            .cross(dir.normalize())
-            .length()
-            < 1e-6
-        {
+        if up.normalize_or_zero().cross(dir.normalize()).length() < 1e-6 {
             return Err(self.r.error(
                 line,
                 "expected an `up` vector that is not zero and not parallel to the viewing direction"
@@ -600,13 +608,18 @@ impl Parser<'_> {
     fn material(&mut self, line: usize) -> Result<(), LoadError> {
         let stmt = Stmt { keyword: "f", line };
         let color = self.r.colour(stmt, "the material colour")?;
-        let kd = self.r.number(stmt, What::new("the diffuse weight Kd"))?;
-        let ks = self.r.number(stmt, What::new("the specular weight Ks"))?;
-        let shine = self.r.number(stmt, What::new("the Phong exponent"))?;
+        let kd = self
+            .r
+            .number_f32(stmt, What::new("the diffuse weight Kd"))?;
+        let ks = self
+            .r
+            .number_f32(stmt, What::new("the specular weight Ks"))?;
+        let shine = self.r.number_f32(stmt, What::new("the Phong exponent"))?;
         let (transmittance, ior) = if self.r.next_is_number() {
             (
-                self.r.number(stmt, What::new("the transmittance T"))?,
-                self.r.number(stmt, What::new("the index of refraction"))?,
+                self.r.number_f32(stmt, What::new("the transmittance T"))?,
+                self.r
+                    .number_f32(stmt, What::new("the index of refraction"))?,
             )
         } else {
             (0.0, 1.0)
@@ -715,7 +728,7 @@ impl Parser<'_> {
                 normals.reserve(reserve);
                 for i in 1..=n {
                     mesh.positions.push(self.r.vec3(stmt, what_p.vertex(i, n))?);
-                    let nrm = self.r.vec3(stmt, what_n.vertex(i, n))?;
+                    let nrm = self.r.vec3(stmt, what_n.vertex(i, n))?.as_vec3();
                     zero_normal |= nrm == Vec3::ZERO;
                     normals.push(nrm);
                 }
@@ -741,29 +754,27 @@ impl Parser<'_> {
     /// unit radial direction and `r` linear from `rb` to `ra`; its normal is
     /// `h e(θ) + (rb - ra) d` (normalised), `h` the axis length and `d` the axis direction.
     /// At a pointed end (radius 0) each segment gets its own tip vertex whose normal is that of
-    /// the segment's middle, so the tip shades smoothly. Computed in f64, stored in f32.
+    /// the segment's middle, so the tip shades smoothly. Positions in f64, normals stored in f32.
     fn cone(&mut self, line: usize) -> Result<(), LoadError> {
         const S: usize = CONE_SEGMENTS as usize;
         let stmt = Stmt { keyword: "c", line };
         let base = self.r.vec3(stmt, What::new("the cone base centre"))?;
-        let rb = f64::from(
-            self.r
-                .number(stmt, What::new("the cone base radius"))?
-                .abs(),
-        );
+        let rb = self
+            .r
+            .number(stmt, What::new("the cone base radius"))?
+            .abs();
         let apex = self.r.vec3(stmt, What::new("the cone apex centre"))?;
-        let ra = f64::from(
-            self.r
-                .number(stmt, What::new("the cone apex radius"))?
-                .abs(),
-        );
+        let ra = self
+            .r
+            .number(stmt, What::new("the cone apex radius"))?
+            .abs();
         if rb == 0.0 && ra == 0.0 {
             return Err(self.r.error(
                 line,
                 "expected a non-zero radius at the cone base or apex, found 0 at both".to_owned(),
             ));
         }
-        let (b, a) = (base.as_dvec3(), apex.as_dvec3());
+        let (b, a) = (base, apex);
         let axis = a - b;
         let h = axis.length();
         if h == 0.0 {
@@ -782,19 +793,19 @@ impl Parser<'_> {
             u * t.cos() + v * t.sin()
         };
         // Vertices 0..S: the base ring (or tips); S..2S: the apex ring (or tips).
-        let mut pos = [Vec3::ZERO; 2 * S];
+        let mut pos = [DVec3::ZERO; 2 * S];
         let mut nrm = [Vec3::ZERO; 2 * S];
         for (end, (centre, r)) in [(b, rb), (a, ra)].into_iter().enumerate() {
             for j in 0..S {
                 let e = radial(j as f64 + if r == 0.0 { 0.5 } else { 0.0 });
-                pos[end * S + j] = (centre + e * r).as_vec3();
+                pos[end * S + j] = centre + e * r;
                 nrm[end * S + j] = (e * cos_a + d * sin_a).as_vec3();
             }
         }
         if !pos.iter().all(|p| p.is_finite()) {
             return Err(self.r.error(
                 line,
-                "expected a cone that fits in single precision, found coordinates that overflow"
+                "expected a cone with finite coordinates, found coordinates that overflow"
                     .to_owned(),
             ));
         }
@@ -825,8 +836,16 @@ impl Parser<'_> {
 // ---------------------------------------------------------------------------------------------
 // Writer
 
-/// An `f32` written so that it reads back to the same value, short for common magnitudes.
-struct Num(f32);
+/// A number written so that it reads back to the same value, short for common magnitudes
+/// (an `f32` is written as the shortest text that reads back to it as f32).
+struct Num(f64);
+
+impl From<f32> for Num {
+    fn from(x: f32) -> Num {
+        // Through its shortest decimal text: 0.1f32 is written "0.1", not 0.10000000149...
+        Num(x.to_string().parse().unwrap_or(f64::from(x)))
+    }
+}
 
 impl fmt::Display for Num {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -839,7 +858,17 @@ impl fmt::Display for Num {
     }
 }
 
-struct V3(Vec3);
+struct V3(DVec3);
+
+impl From<Vec3> for V3 {
+    fn from(v: Vec3) -> V3 {
+        V3(DVec3::new(
+            Num::from(v.x).0,
+            Num::from(v.y).0,
+            Num::from(v.z).0,
+        ))
+    }
+}
 
 impl fmt::Display for V3 {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -883,10 +912,10 @@ pub fn write_to<W: io::Write>(scene: &Scene, w: &mut W) -> io::Result<()> {
             writeln!(w, "resolution {width} {height}")?;
         }
     }
-    writeln!(w, "b {}", V3(scene.background))?;
+    writeln!(w, "b {}", V3::from(scene.background))?;
     for l in &scene.lights {
         match l.color {
-            Some(c) => writeln!(w, "l {} {}", V3(l.position), V3(c))?,
+            Some(c) => writeln!(w, "l {} {}", V3(l.position), V3::from(c))?,
             None => writeln!(w, "l {}", V3(l.position))?,
         }
     }
@@ -902,12 +931,12 @@ pub fn write_to<W: io::Write>(scene: &Scene, w: &mut W) -> io::Result<()> {
             writeln!(
                 w,
                 "f {} {} {} {} {} {}",
-                V3(mat.color),
-                Num(mat.kd),
-                Num(mat.ks),
-                Num(mat.shine),
-                Num(mat.transmittance),
-                Num(mat.ior)
+                V3::from(mat.color),
+                Num::from(mat.kd),
+                Num::from(mat.ks),
+                Num::from(mat.shine),
+                Num::from(mat.transmittance),
+                Num::from(mat.ior)
             )?;
         } else if si < spheres.len() || mi < meshes.len() {
             writeln!(w, "# primitives whose material index has no material:")?;
@@ -932,7 +961,7 @@ fn write_mesh<W: io::Write>(w: &mut W, index: usize, mesh: &Mesh) -> io::Result<
             Some(n) if valid(p.len()) && valid(n.len()) => {
                 writeln!(w, "pp 3")?;
                 for &i in tri {
-                    writeln!(w, "{} {}", V3(p[i as usize]), V3(n[i as usize]))?;
+                    writeln!(w, "{} {}", V3(p[i as usize]), V3::from(n[i as usize]))?;
                 }
             }
             None if valid(p.len()) => {
@@ -948,6 +977,23 @@ fn write_mesh<W: io::Write>(w: &mut W, index: usize, mesh: &Mesh) -> io::Result<
         }
     }
     Ok(())
+}
+
+/// Floats that can say whether they are finite (for the number parser).
+trait Finite: Copy {
+    fn is_finite(self) -> bool;
+}
+
+impl Finite for f32 {
+    fn is_finite(self) -> bool {
+        f32::is_finite(self)
+    }
+}
+
+impl Finite for f64 {
+    fn is_finite(self) -> bool {
+        f64::is_finite(self)
+    }
 }
 
 #[cfg(test)]

@@ -38,9 +38,9 @@ fn models() -> Option<PathBuf> {
     }
 }
 
-fn bounds(s: &Scene) -> (Vec3, Vec3) {
-    let mut lo = Vec3::INFINITY;
-    let mut hi = Vec3::NEG_INFINITY;
+fn bounds(s: &Scene) -> (glam::DVec3, glam::DVec3) {
+    let mut lo = glam::DVec3::INFINITY;
+    let mut hi = glam::DVec3::NEG_INFINITY;
     for m in &s.meshes {
         for p in &m.positions {
             lo = lo.min(*p);
@@ -51,7 +51,8 @@ fn bounds(s: &Scene) -> (Vec3, Vec3) {
 }
 
 #[track_caller]
-fn assert_near(a: Vec3, b: Vec3) {
+fn assert_near(a: impl Into<glam::DVec3>, b: impl Into<glam::DVec3>) {
+    let (a, b) = (a.into(), b.into());
     assert!((a - b).abs().max_element() < 1e-6, "{a} is not near {b}");
 }
 

@@ -1,6 +1,6 @@
 //! The pinhole camera, with the peers' conventions for pixel rays.
 
-use super::geo::{self, vec3_from_f32, vec3_to_f64, Aabb, Ray, Real, Vec3};
+use super::geo::{self, vec3_to_f64, Aabb, Ray, Real, Vec3};
 use crate::CameraError;
 
 /// The field of view used when a scene has no camera (degrees, vertical).
@@ -86,9 +86,9 @@ impl Camera {
     /// The camera of a scene file.
     pub fn from_scene(c: &scene::Camera, width: u32, height: u32) -> Result<Camera, CameraError> {
         Camera::look_at(
-            vec3_from_f32(c.from),
-            vec3_from_f32(c.at),
-            vec3_from_f32(c.up),
+            geo::vec3_from_f64(c.from),
+            geo::vec3_from_f64(c.at),
+            geo::vec3_from_f64(c.up),
             c.fov_y_deg as Real,
             width,
             height,

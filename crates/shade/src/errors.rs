@@ -45,6 +45,11 @@ pub enum WorldError {
         normals: usize,
         positions: usize,
     },
+    #[error("{element}: a coordinate overflows the {precision} the world is built in")]
+    Overflow {
+        element: String,
+        precision: &'static str,
+    },
     #[error("{count} primitives are more than the {max} a world can index")]
     TooManyPrimitives { count: usize, max: usize },
 }

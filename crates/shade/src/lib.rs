@@ -22,11 +22,11 @@
 //! ```
 //! use shade::{render, Camera, Control, Settings, World};
 //! use scene::{Light, Scene, SphereDesc};
-//! use glam::Vec3;
+//! use glam::{DVec3, Vec3};
 //!
 //! let scene = Scene {
-//!     spheres: vec![SphereDesc { center: Vec3::ZERO, radius: 1.0, material: 0 }],
-//!     lights: vec![Light { position: Vec3::new(0.0, 0.0, 5.0), color: None }],
+//!     spheres: vec![SphereDesc { center: DVec3::ZERO, radius: 1.0, material: 0 }],
+//!     lights: vec![Light { position: DVec3::new(0.0, 0.0, 5.0), color: None }],
 //!     ..Scene::default()
 //! };
 //! let world = World::new(&scene).unwrap();
@@ -35,6 +35,15 @@
 //! let out = render(&world, &accel, &camera, &Settings::default(), Control::default()).unwrap();
 //! assert_eq!(out.stats.rays.primary, 64);
 //! assert!(out.film.get(4, 4).x > 0.5); // the lit sphere's centre
+//!
+//! // The same in double precision: same API under `double`, same (f32) film.
+//! let world = shade::double::World::new(&scene).unwrap();
+//! let accel = accel::double::Accel::build(accel::AccelKind::Kd, &world);
+//! let camera = shade::double::Camera::look_at(
+//!     DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y, 45.0, 8, 8).unwrap();
+//! let out64 = shade::double::render(&world, &accel, &camera, &Settings::default(),
+//!     Control::default()).unwrap();
+//! assert!((out64.film.get(4, 4) - out.film.get(4, 4)).abs().max_element() < 1e-5);
 //! ```
 
 mod errors;

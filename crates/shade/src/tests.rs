@@ -3,6 +3,7 @@
 use crate::*;
 use accel::{Accel, AccelKind, RayCounts};
 use geometry::{Ray, Vec3};
+use glam::DVec3;
 use scene::{Light, Material, Mesh, Scene, SphereDesc};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -20,7 +21,7 @@ fn mat(color: Vec3, kd: f32, ks: f32, shine: f32) -> Material {
 /// A quad with corners in order `c` (two triangles 0-1-2, 0-2-3).
 fn quad(c: [Vec3; 4], material: u32) -> Mesh {
     Mesh {
-        positions: c.to_vec(),
+        positions: c.iter().map(|p| p.as_dvec3()).collect(),
         normals: None,
         triangles: vec![[0, 1, 2], [0, 2, 3]],
         material,
@@ -55,15 +56,15 @@ fn ground(s: f32, material: u32) -> Mesh {
 
 fn light(p: Vec3) -> Light {
     Light {
-        position: p,
+        position: p.into(),
         color: None,
     }
 }
 
 fn sphere(c: Vec3, r: f32, material: u32) -> SphereDesc {
     SphereDesc {
-        center: c,
-        radius: r,
+        center: c.into(),
+        radius: r.into(),
         material,
     }
 }
@@ -537,7 +538,7 @@ fn render_counted(scene: &Scene, kind: AccelKind, w: u32, h: u32) -> Rendered {
     let world = World::new(scene).unwrap();
     let accel = Accel::build(kind, &world);
     let cam = scene.camera.unwrap();
-    let camera = Camera::look_at(cam.from, cam.at, cam.up, cam.fov_y_deg, w, h).unwrap();
+    let camera = Camera::from_scene(&cam, w, h).unwrap();
     let settings = Settings {
         count_work: true,
         ..Settings::default()
@@ -556,9 +557,9 @@ fn a_huge_ground_seen_from_afar_never_shadows_itself() {
     ] {
         let scene = Scene {
             camera: Some(scene::Camera {
-                from,
-                at: Vec3::new(0.0, 0.0, 0.0),
-                up: Vec3::Y,
+                from: from.into(),
+                at: DVec3::new(0.0, 0.0, 0.0),
+                up: DVec3::Y,
                 fov_y_deg: 60.0,
                 hither: 0.0,
             }),
@@ -579,9 +580,9 @@ fn a_huge_ground_seen_from_afar_never_shadows_itself() {
 fn a_large_sphere_lit_at_grazing_angles_never_shadows_itself() {
     let scene = Scene {
         camera: Some(scene::Camera {
-            from: Vec3::new(0.0, 0.0, -3000.0),
-            at: Vec3::ZERO,
-            up: Vec3::Y,
+            from: DVec3::new(0.0, 0.0, -3000.0),
+            at: DVec3::ZERO,
+            up: DVec3::Y,
             fov_y_deg: 40.0,
             hither: 0.0,
         }),

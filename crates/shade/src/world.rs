@@ -1,7 +1,9 @@
 //! The [`World`]: a scene's primitives flattened for tracing, with compact shading data.
 
 use super::acc::PrimitiveSet;
-use super::geo::{vec3_from_f32, Aabb, Hit, Primitive, Ray, Real, Sphere, Triangle, Vec3};
+use super::geo::{
+    vec3_from_f32, vec3_from_f64, Aabb, Hit, Primitive, Ray, Real, Sphere, Triangle, Vec3,
+};
 use crate::{light_intensity, Color, WorldError};
 use scene::{Material, Scene};
 
@@ -135,11 +137,11 @@ impl World {
                             count: mesh.positions.len(),
                         })
                 };
-                triangles.push(Triangle::new(
-                    vec3_from_f32(vertex(0)?),
-                    vec3_from_f32(vertex(1)?),
-                    vec3_from_f32(vertex(2)?),
-                ));
+                let v = [vertex(0)?, vertex(1)?, vertex(2)?].map(vec3_from_f64);
+                if !v.iter().all(|p| p.is_finite()) {
+                    return Err(overflow(format!("mesh {mi}, triangle {ti}")));
+                }
+                triangles.push(Triangle::new(v[0], v[1], v[2]));
                 mats.push(mesh.material);
                 if let Some(n) = &mesh.normals {
                     // Indices were checked against positions, which has the same length.
@@ -172,7 +174,11 @@ impl World {
                     count: materials.len(),
                 });
             }
-            spheres.push(Sphere::new(vec3_from_f32(s.center), s.radius as Real));
+            let (center, radius) = (vec3_from_f64(s.center), s.radius as Real);
+            if !center.is_finite() || !radius.is_finite() {
+                return Err(overflow(format!("sphere {si}")));
+            }
+            spheres.push(Sphere::new(center, radius));
             mats.push(s.material);
         }
 
@@ -182,14 +188,17 @@ impl World {
             MaterialIds::Wide(mats)
         };
 
-        let lights = scene
-            .lights
-            .iter()
-            .map(|l| PointLight {
-                position: vec3_from_f32(l.position),
+        let mut lights = Vec::with_capacity(scene.lights.len());
+        for (li, l) in scene.lights.iter().enumerate() {
+            let position = vec3_from_f64(l.position);
+            if !position.is_finite() {
+                return Err(overflow(format!("light {li}")));
+            }
+            lights.push(PointLight {
+                position,
                 intensity: light_intensity(l.color, scene.lights.len()),
-            })
-            .collect();
+            });
+        }
         let light_colors = scene.lights.iter().map(|l| l.color).collect();
 
         let bounds = triangles
@@ -349,6 +358,14 @@ impl World {
     }
 }
 
+/// The error of a scene element whose coordinates this precision cannot hold.
+fn overflow(element: String) -> WorldError {
+    WorldError::Overflow {
+        element,
+        precision: std::any::type_name::<Real>(),
+    }
+}
+
 impl PrimitiveSet for World {
     #[inline]
     fn len(&self) -> usize {
@@ -387,15 +404,16 @@ impl PrimitiveSet for World {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::DVec3;
     use scene::{Mesh, SphereDesc};
 
-    fn quad(z: f32, material: u32, normals: bool) -> Mesh {
+    fn quad(z: f64, material: u32, normals: bool) -> Mesh {
         Mesh {
             positions: vec![
-                Vec3::new(-1.0, -1.0, z),
-                Vec3::new(1.0, -1.0, z),
-                Vec3::new(1.0, 1.0, z),
-                Vec3::new(-1.0, 1.0, z),
+                DVec3::new(-1.0, -1.0, z),
+                DVec3::new(1.0, -1.0, z),
+                DVec3::new(1.0, 1.0, z),
+                DVec3::new(-1.0, 1.0, z),
             ],
             normals: normals.then(|| vec![Vec3::Z; 4]),
             triangles: vec![[0, 1, 2], [0, 2, 3]],
@@ -419,7 +437,7 @@ mod tests {
             materials: two_materials(),
             meshes: vec![quad(0.0, 1, false)],
             spheres: vec![SphereDesc {
-                center: Vec3::new(0.0, 0.0, 5.0),
+                center: DVec3::new(0.0, 0.0, 5.0),
                 radius: 1.0,
                 material: 0,
             }],
@@ -458,7 +476,7 @@ mod tests {
         let scene = Scene {
             spheres: vec![
                 SphereDesc {
-                    center: Vec3::ZERO,
+                    center: DVec3::ZERO,
                     radius: 1.0,
                     material: 0,
                 };
@@ -503,7 +521,7 @@ mod tests {
     #[test]
     fn degenerate_triangles_are_kept_and_never_hit() {
         let mesh = Mesh {
-            positions: vec![Vec3::ZERO, Vec3::X, Vec3::X * 2.0, Vec3::Y],
+            positions: vec![DVec3::ZERO, DVec3::X, DVec3::X * 2.0, DVec3::Y],
             normals: None,
             triangles: vec![[0, 1, 2], [0, 1, 3]],
             material: 0,
@@ -562,7 +580,7 @@ mod tests {
         let scene = Scene {
             materials: vec![Material::default(); n],
             spheres: vec![SphereDesc {
-                center: Vec3::ZERO,
+                center: DVec3::ZERO,
                 radius: 1.0,
                 material: (n - 1) as u32,
             }],
@@ -576,7 +594,7 @@ mod tests {
     fn added_lights_rescale_all_intensities() {
         let mut w = World::new(&Scene {
             lights: vec![scene::Light {
-                position: Vec3::X,
+                position: DVec3::X,
                 color: Some(Vec3::new(1.0, 0.0, 0.0)),
             }],
             ..Scene::default()

@@ -3,13 +3,15 @@
 //! material mapping, and no-panic property tests.
 
 use super::*;
+use glam::DVec3;
 use proptest::prelude::*;
 use serde_json::{json, Value};
 
-const TOL: f32 = 1e-5;
+const TOL: f64 = 1e-5;
 
 #[track_caller]
-fn assert_near(a: Vec3, b: Vec3) {
+fn assert_near(a: impl Into<glam::DVec3>, b: impl Into<glam::DVec3>) {
+    let (a, b) = (a.into(), b.into());
     assert!((a - b).abs().max_element() < TOL, "{a} is not near {b}");
 }
 
@@ -203,16 +205,16 @@ fn check_hierarchy(s: &Scene) {
     assert_near(c.from, Vec3::new(5.0, 0.0, 0.0));
     assert_near(c.at, Vec3::ZERO);
     assert_near(c.up, Vec3::Y);
-    assert!((c.fov_y_deg - 0.8f32.to_degrees()).abs() < 1e-4);
-    assert_eq!(c.hither, 0.1);
+    assert!((c.fov_y_deg - 0.8f64.to_degrees()).abs() < 1e-4);
+    assert_eq!(c.hither, f64::from(0.1f32)); // glTF stores f32
     assert_eq!(s.lights.len(), 3);
     assert_near(s.lights[0].position, Vec3::new(1.0, 2.0, 3.0));
     assert_near(s.lights[0].color.unwrap(), Vec3::new(2.0, 1.0, 0.5));
     assert_near(s.lights[1].position, Vec3::new(0.0, 5.0, 0.0));
     // Directional, travelling along −Z: far on the +Z side of the triangle's box.
-    let (lo, hi) = (Vec3::new(8.0, 0.0, 2.0), Vec3::new(10.0, 2.0, 2.0));
+    let (lo, hi) = (DVec3::new(8.0, 0.0, 2.0), DVec3::new(10.0, 2.0, 2.0));
     let radius = (hi - lo).length() / 2.0;
-    let expected = (lo + hi) / 2.0 + Vec3::Z * radius * DIRECTIONAL_DISTANCE;
+    let expected = (lo + hi) / 2.0 + DVec3::Z * radius * f64::from(DIRECTIONAL_DISTANCE);
     assert!((s.lights[2].position - expected).length() < 1e-3);
     assert_near(s.lights[2].color.unwrap(), Vec3::splat(3.0));
     for w in [WARN_SPOT, WARN_DIRECTIONAL] {
@@ -637,7 +639,7 @@ fn sparse_and_quantized_accessors() {
     let s = ok_value(&v);
     let m = &s.meshes[0];
     let t = m.triangles[0].map(|i| m.positions[i as usize]);
-    assert_eq!(t, [Vec3::ZERO, Vec3::X, Vec3::Y]);
+    assert_eq!(t, [DVec3::ZERO, DVec3::X, DVec3::Y]);
     // The sparse normals: only vertex 2 has one (0,1,0); the zero ones make the triangle flat.
     assert!(m.normals.is_none());
     let mut bad = v.clone();

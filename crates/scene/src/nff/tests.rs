@@ -3,6 +3,7 @@
 //! never panics.
 
 use super::*;
+use glam::DVec3;
 use proptest::prelude::*;
 use std::path::PathBuf;
 
@@ -72,7 +73,7 @@ fn check_invariants(s: &Scene) {
     }
 }
 
-type SoupTriangle = (u32, [Vec3; 3], Option<[Vec3; 3]>);
+type SoupTriangle = (u32, [DVec3; 3], Option<[Vec3; 3]>);
 
 /// The scene's triangles with their vertices spelled out: what survives a write/parse round trip
 /// whatever the vertex sharing.
@@ -108,9 +109,9 @@ fn view_block() {
                 s 0 0 0 0.5\n",
     );
     let c = s.camera.unwrap();
-    assert_eq!(c.from, Vec3::new(2.1, 1.3, 1.7));
-    assert_eq!(c.at, Vec3::ZERO);
-    assert_eq!(c.up, Vec3::Z);
+    assert_eq!(c.from, DVec3::new(2.1, 1.3, 1.7));
+    assert_eq!(c.at, DVec3::ZERO);
+    assert_eq!(c.up, DVec3::Z);
     assert_eq!(c.fov_y_deg, 45.0);
     assert_eq!(c.hither, 0.01);
     assert_eq!(s.resolution, Some((512, 256)));
@@ -135,7 +136,7 @@ fn view_block_is_whitespace_tolerant_any_order_and_hither_resolution_optional() 
 fn second_view_block_wins_with_one_warning() {
     let v = |x: i32| format!("v from {x} 0 0 at 0 0 1 up 0 1 0 angle 40 resolution 8 8\n");
     let s = ok(&format!("{}{}{}{PRIM}", v(1), v(2), v(3)));
-    assert_eq!(s.camera.unwrap().from, Vec3::new(3.0, 0.0, 0.0));
+    assert_eq!(s.camera.unwrap().from, DVec3::new(3.0, 0.0, 0.0));
     assert_eq!(s.warnings, vec![WARN_SEVERAL_VIEWS.to_owned()]);
 }
 
@@ -153,15 +154,15 @@ fn lights_with_and_without_colour() {
         s.lights,
         vec![
             Light {
-                position: Vec3::new(4.0, 3.0, 2.0),
+                position: DVec3::new(4.0, 3.0, 2.0),
                 color: None
             },
             Light {
-                position: Vec3::new(1.0, -4.0, 4.0),
+                position: DVec3::new(1.0, -4.0, 4.0),
                 color: Some(Vec3::new(0.5, 0.25, 1.0))
             },
             Light {
-                position: Vec3::new(-3.0, 1.0, 5.0),
+                position: DVec3::new(-3.0, 1.0, 5.0),
                 color: None
             },
         ]
@@ -227,7 +228,7 @@ fn sphere() {
     assert_eq!(
         s.spheres,
         vec![SphereDesc {
-            center: Vec3::new(0.272166, 0.272166, 0.544331),
+            center: DVec3::new(0.272166, 0.272166, 0.544331),
             radius: 0.166667,
             material: 0
         }]
@@ -242,8 +243,8 @@ fn pentagon_is_a_fan_of_three_triangles() {
     assert_eq!(s.meshes.len(), 1);
     let m = &s.meshes[0];
     assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 3], [0, 3, 4]]);
-    assert_eq!(m.positions[2], Vec3::new(1.5, 1.0, 0.0));
-    assert_eq!(m.positions[4], Vec3::new(-0.5, 1.0, 0.0));
+    assert_eq!(m.positions[2], DVec3::new(1.5, 1.0, 0.0));
+    assert_eq!(m.positions[4], DVec3::new(-0.5, 1.0, 0.0));
     assert_eq!(m.normals, None);
     assert_eq!(m.material, 0);
 }
@@ -257,7 +258,7 @@ fn polygon_with_normals() {
     assert_eq!(n.len(), 4);
     assert_eq!(n[1], Vec3::new(0.0, 0.6, 0.8));
     assert_eq!(n[3], Vec3::X);
-    assert_eq!(m.positions[2], Vec3::new(1.0, 1.0, 0.0));
+    assert_eq!(m.positions[2], DVec3::new(1.0, 1.0, 0.0));
     assert!(s.warnings.is_empty());
     let z = ok("pp 3\n0 0 0 0 0 0\n1 0 0 0 0 1\n0 1 0 0 0 1\n");
     assert_eq!(z.warnings, vec![WARN_ZERO_NORMALS.to_owned()]);
@@ -294,7 +295,7 @@ fn cone_on_one_line_equals_cone_on_three_lines() {
 
 /// Every vertex lies on the cone's circles, normals are unit, point away from the axis and agree
 /// with the triangles' winding; the open ends have no cap.
-fn check_cone(m: &Mesh, base: Vec3, rb: f32, apex: Vec3, ra: f32) {
+fn check_cone(m: &Mesh, base: DVec3, rb: f64, apex: DVec3, ra: f64) {
     let s = CONE_SEGMENTS as usize;
     let n = m.normals.as_ref().unwrap();
     let d = (apex - base).normalize();
@@ -307,7 +308,7 @@ fn check_cone(m: &Mesh, base: Vec3, rb: f32, apex: Vec3, ra: f32) {
         assert!((*p - c).dot(d).abs() < 1e-5);
         assert!((nrm.length() - 1.0).abs() < 1e-5);
         // Outward: the normal's radial part points away from the axis.
-        let radial = nrm.reject_from_normalized(d);
+        let radial = nrm.as_dvec3().reject_from_normalized(d);
         assert!(radial.length() > 0.1);
         if r > 0.0 {
             assert!(radial.dot(*p - c) > 0.0);
@@ -317,7 +318,7 @@ fn check_cone(m: &Mesh, base: Vec3, rb: f32, apex: Vec3, ra: f32) {
         let [a, b, c] = t.map(|i| m.positions[i as usize]);
         let geometric = (b - a).cross(c - a);
         assert!(geometric.length() > 0.0, "degenerate triangle {t:?}");
-        let shading: Vec3 = t.iter().map(|&i| n[i as usize]).sum();
+        let shading: DVec3 = t.iter().map(|&i| n[i as usize].as_dvec3()).sum();
         assert!(
             geometric.dot(shading) > 0.0,
             "winding disagrees with normals"
@@ -332,18 +333,18 @@ fn cone_geometry_and_normals() {
     let s = ok("c 0 0 1 0.1005 0.417812 0 1.49793 0.067335\n");
     check_cone(
         &s.meshes[0],
-        Vec3::new(0.0, 0.0, 1.0),
+        DVec3::new(0.0, 0.0, 1.0),
         0.1005,
-        Vec3::new(0.417812, 0.0, 1.49793),
+        DVec3::new(0.417812, 0.0, 1.49793),
         0.067335,
     );
     // A cylinder: normals perpendicular to the axis.
     let s = ok("c 0 0 0 1 0 0 -3 1\n");
     check_cone(
         &s.meshes[0],
-        Vec3::ZERO,
+        DVec3::ZERO,
         1.0,
-        Vec3::new(0.0, 0.0, -3.0),
+        DVec3::new(0.0, 0.0, -3.0),
         1.0,
     );
     assert!(s.meshes[0]
@@ -354,11 +355,23 @@ fn cone_geometry_and_normals() {
         .all(|n| n.z.abs() < 1e-6));
     // Pointed at the apex, and pointed at the base.
     let s = ok("c 0 0 0 1 0 0 2 0\n");
-    check_cone(&s.meshes[0], Vec3::ZERO, 1.0, Vec3::new(0.0, 0.0, 2.0), 0.0);
+    check_cone(
+        &s.meshes[0],
+        DVec3::ZERO,
+        1.0,
+        DVec3::new(0.0, 0.0, 2.0),
+        0.0,
+    );
     let tip_normal = s.meshes[0].normals.as_ref().unwrap()[CONE_SEGMENTS as usize];
     assert!((tip_normal.z - 1.0 / 5f32.sqrt()).abs() < 1e-5);
     let s = ok("c 1 1 1 0 3 1 1 0.5\n");
-    check_cone(&s.meshes[0], Vec3::ONE, 0.0, Vec3::new(3.0, 1.0, 1.0), 0.5);
+    check_cone(
+        &s.meshes[0],
+        DVec3::ONE,
+        0.0,
+        DVec3::new(3.0, 1.0, 1.0),
+        0.5,
+    );
 }
 
 #[test]
@@ -382,7 +395,7 @@ fn comments_blank_lines_and_whitespace() {
                 s 5 6 7 8#no space\n\x0c\r\n#last line without newline",
     );
     assert_eq!(s.spheres.len(), 2);
-    assert_eq!(s.spheres[0].center, Vec3::new(1.0, 2.0, 3.0));
+    assert_eq!(s.spheres[0].center, DVec3::new(1.0, 2.0, 3.0));
     assert_eq!(s.spheres[1].radius, 8.0);
     // A comment between the numbers of a statement.
     let s = ok("s 1 2 # centre so far\n3 0.5\n");
@@ -563,10 +576,12 @@ fn degenerate_cones() {
         1,
         "distinct cone base and apex centres",
     );
+    // Positions are f64: a cone beyond f32's range is a scene (the f32 world refuses it).
+    assert!(parse("c 3e38 0 0 1e38 3e38 0 1 1e38\n", Path::new("t.nff")).is_ok());
     assert_err(
-        "c 3e38 0 0 1e38 3e38 0 1 1e38\n",
+        "c 1e308 0 0 1e308 -1e308 0 1 1e308\n",
         1,
-        "fits in single precision",
+        "finite coordinates",
     );
 }
 
@@ -699,13 +714,13 @@ fn writer_handles_scenes_not_from_nff() {
     // No materials, a material index out of range, a bad triangle: written, not a panic.
     let scene = Scene {
         meshes: vec![Mesh {
-            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+            positions: vec![DVec3::ZERO, DVec3::X, DVec3::Y],
             normals: None,
             triangles: vec![[0, 1, 2], [0, 1, 7]],
             material: 3,
         }],
         spheres: vec![SphereDesc {
-            center: Vec3::ONE,
+            center: DVec3::ONE,
             radius: 2.0,
             material: 0,
         }],
@@ -716,7 +731,7 @@ fn writer_handles_scenes_not_from_nff() {
     let back = ok(&text);
     assert_eq!(back.triangle_count(), 1);
     assert_eq!(back.materials, vec![Material::default()]);
-    assert_eq!(back.spheres[0].center, Vec3::ONE);
+    assert_eq!(back.spheres[0].center, DVec3::ONE);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -771,7 +786,7 @@ fn load_an_spd_like_file() {
     let s = crate::load(&p).unwrap();
     assert_eq!(s, load(&p).unwrap());
     check_invariants(&s);
-    assert_eq!(s.camera.unwrap().from, Vec3::new(4.5, 0.4, 2.0));
+    assert_eq!(s.camera.unwrap().from, DVec3::new(4.5, 0.4, 2.0));
     assert_eq!(s.resolution, Some((512, 512)));
     assert_eq!(s.lights.len(), 3);
     assert!(s.lights.iter().all(|l| l.color.is_none()));

@@ -68,12 +68,13 @@ fn check_invariants(s: &Scene) {
 
 /// The triangles as vertex positions, mesh by mesh.
 fn soup(s: &Scene) -> Vec<[Vec3; 3]> {
+    // Positions come from f32 files: the f32 view compares them exactly.
     s.meshes
         .iter()
         .flat_map(|m| {
             m.triangles
                 .iter()
-                .map(|t| t.map(|i| m.positions[i as usize]))
+                .map(|t| t.map(|i| m.positions[i as usize].as_vec3()))
         })
         .collect()
 }

@@ -1,0 +1,36 @@
+//! What a render job reports, the same in both precisions.
+
+use crate::stats::MemorySection;
+use accel::{AccelKind, TreeStats};
+use shade::{Cancelled, Rendered};
+
+/// What a render job produced, in terms that do not depend on the precision.
+pub struct Outcome {
+    pub rendered: Rendered,
+    pub build_seconds: f64,
+    pub render_seconds: f64,
+    pub kind: AccelKind,
+    /// `None` for brute force.
+    pub tree: Option<TreeStats>,
+    pub memory: MemorySection,
+    pub triangles: usize,
+    pub spheres: usize,
+    pub lights: usize,
+    /// The scene had no light: a white headlight was put at the camera.
+    pub added_headlight: bool,
+}
+
+/// Why a job stopped.
+pub enum Stop {
+    /// The scene does not fit the world or camera (bad input: exit status 2).
+    Setup(anyhow::Error),
+    Cancelled(Cancelled),
+}
+
+/// The stages a job reports before it renders, for the progress display.
+pub trait Stages {
+    /// The accelerator build begins.
+    fn building(&self, kind: AccelKind);
+    /// The build is done; the render (`tiles` tiles) begins.
+    fn rendering(&self);
+}
