@@ -4,20 +4,16 @@
 //!
 //! A node with many primitives counts the minima and maxima of its primitives' clipped bounds
 //! into a fixed number of bins per axis and evaluates the SAH at the bin boundaries only: O(N)
-//! per node instead of a sweep over sorted events. Nodes of at most [`EXACT_BELOW`] primitives
-//! switch to the exact sweep of `kd.rs`, where the candidates matter most. The root's binning
-//! and partition run over parallel chunks: there, one node holds every primitive and the
-//! subtree parallelism has nothing to split yet.
+//! per node instead of a sweep over sorted events. Nodes of at most [`EXACT_BELOW`](crate::EXACT_BELOW)
+//! primitives switch to the exact sweep of `kd.rs`, where the candidates matter most. The root's
+//! binning and partition run over parallel chunks: there, one node holds every primitive and
+//! the subtree parallelism has nothing to split yet.
 
-use crate::kd::{Builder, SplitChoice};
-use crate::tree::{split_cell, Subtree, PARALLEL_MIN_PRIMS};
-use crate::PrimitiveSet;
-use geometry::{Aabb, Real};
+use super::geo::{Aabb, Real};
+use super::kd::{Builder, SplitChoice};
+use super::tree::{split_cell, Subtree, PARALLEL_MIN_PRIMS};
+use super::PrimitiveSet;
 use rayon::prelude::*;
-
-/// By default, nodes with at most this many primitives are built with the exact sweep (64 and
-/// 16 made the same trees on tree and balls within 1 % of traversal steps; 32 built fastest).
-pub const EXACT_BELOW: usize = 32;
 
 /// The binning of one build.
 #[derive(Clone, Copy, Debug)]
