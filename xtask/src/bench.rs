@@ -25,7 +25,7 @@
 //! `target/bench/table2.json` (`table2-quick.*` for `--quick`, so that CI does not overwrite a
 //! full run).
 
-mod report;
+pub(crate) mod report;
 mod rows;
 
 use anyhow::{anyhow, bail, ensure, Context, Result};
@@ -81,8 +81,23 @@ pub struct Args {
     out: Option<PathBuf>,
     /// Measure nothing: print the Markdown of a saved run's JSON and write it beside it (same
     /// name, .md).
-    #[arg(long, value_name = "FILE.json", conflicts_with_all = ["quick", "scenes", "accels", "repeats", "size", "none_every", "threads", "out"])]
+    #[arg(long, value_name = "FILE.json", conflicts_with_all = ["quick", "scenes", "accels", "repeats", "size", "none_every", "threads", "out", "peers"])]
     from_json: Option<PathBuf>,
+    /// Also run the peer renderers of ../shared/peers (POV-Ray, Embree) and sahara's `render`
+    /// binary on the same NFF files, interleaved with the runs: adds the peer table (build,
+    /// render, total, peak memory, ratios, image differences) and a bar chart of the render
+    /// times. A peer that is not installed is left out with a hint.
+    #[arg(long)]
+    peers: bool,
+    /// Where nff2pov.py and build_embree.sh are [default: ../shared/peers beside the workspace].
+    #[arg(long, value_name = "DIR", requires = "peers")]
+    peers_dir: Option<PathBuf>,
+    /// The Embree peer [default: $EMBREE_BIN, else /tmp/peers_bin/embree_whitted].
+    #[arg(long, value_name = "FILE", requires = "peers")]
+    embree_bin: Option<PathBuf>,
+    /// sahara's `render` binary for the peer runs [default: `cargo build --release -p render`].
+    #[arg(long, value_name = "FILE", requires = "peers")]
+    render_bin: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -141,7 +156,7 @@ impl SceneSpec {
         }
     }
 
-    fn is_paper_size(&self) -> bool {
+    pub(crate) fn is_paper_size(&self) -> bool {
         *self == SceneSpec::paper(self.name)
     }
 }
@@ -233,16 +248,44 @@ pub fn run(args: &Args) -> Result<()> {
         pool = pool.num_threads(n as usize);
     }
     let pool = pool.build().context("cannot start the thread pool")?;
-    let report = pool.install(|| measure(&config))?;
-    let md = report.markdown();
-    println!("{md}");
-
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| workspace_root().join("target").join("bench"));
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let stem = if args.quick { "table2-quick" } else { "table2" };
+
+    let mut peers = if args.peers {
+        let job = crate::peers::Job {
+            width: config.width,
+            height: config.height,
+            depth: config.depth,
+            threads: pool.current_num_threads() as u32,
+        };
+        let accels: Vec<&str> = config.accels.iter().map(|a| a.name()).collect();
+        let opts = crate::peers::Options {
+            peers_dir: args.peers_dir.clone(),
+            embree_bin: args.embree_bin.clone(),
+            render_bin: args.render_bin.clone(),
+        };
+        let mut p = crate::peers::Peers::detect(&opts, &dir, job, &accels, config.verbose)?;
+        p.prepare(&config.scenes)?;
+        Some(p)
+    } else {
+        None
+    };
+    let mut report = pool.install(|| {
+        measure_with(&config, &mut |spec, r| match peers.as_mut() {
+            Some(p) => p.run_repeat(spec, r),
+            None => Ok(()),
+        })
+    })?;
+    if let Some(p) = &peers {
+        report.peers = Some(p.report(&report, config.repeats)?);
+    }
+    let md = report.markdown();
+    println!("{md}");
+
     let md_path = dir.join(format!("{stem}.md"));
     let json_path = dir.join(format!("{stem}.json"));
     std::fs::write(&md_path, &md).with_context(|| format!("cannot write {}", md_path.display()))?;
@@ -254,6 +297,29 @@ pub fn run(args: &Args) -> Result<()> {
         md_path.display(),
         json_path.display(),
         report.bench_s
+    );
+    write_peer_outputs(&report, &json_path)?;
+    Ok(())
+}
+
+/// Beside `json_path` (`table2.json`): the peer section alone (`table2-peers.md`, for the
+/// README) and the chart (`table2-peers.png`), when the report has peers.
+fn write_peer_outputs(report: &Report, json_path: &Path) -> Result<()> {
+    let Some(peers) = &report.peers else {
+        return Ok(());
+    };
+    let stem = json_path
+        .file_stem()
+        .map_or("table2".into(), |s| s.to_string_lossy().to_string());
+    let png = json_path.with_file_name(format!("{stem}-peers.png"));
+    let md = json_path.with_file_name(format!("{stem}-peers.md"));
+    crate::chart::draw(peers, &png)?;
+    let section = peers.markdown(&report.machine, Some("assets/docs/peers-render.png"));
+    std::fs::write(&md, section).with_context(|| format!("cannot write {}", md.display()))?;
+    println!(
+        "wrote {} and {} (copy the chart to assets/docs/peers-render.png for the README)",
+        md.display(),
+        png.display()
     );
     Ok(())
 }
@@ -269,12 +335,13 @@ fn reprint(path: &Path) -> Result<()> {
     let md_path = path.with_extension("md");
     std::fs::write(&md_path, &md).with_context(|| format!("cannot write {}", md_path.display()))?;
     println!("wrote {}", md_path.display());
+    write_peer_outputs(&report, path)?;
     Ok(())
 }
 
 /// The workspace root: the parent of this crate's manifest folder when it is still there, else
 /// the current directory.
-fn workspace_root() -> PathBuf {
+pub(crate) fn workspace_root() -> PathBuf {
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
     match manifest.parent() {
         Some(root) if root.join("Cargo.toml").is_file() => root.to_path_buf(),
@@ -299,7 +366,17 @@ struct Runs {
 }
 
 /// Runs the bench on the current rayon pool.
+#[cfg(test)]
 pub fn measure(config: &Config) -> Result<Report> {
+    measure_with(config, &mut |_, _| Ok(()))
+}
+
+/// [`measure`], calling `after_repeat(scene, r)` after the `r`-th timed runs (from 0) of every
+/// accelerator on a scene: how the peers are interleaved with sahara's runs.
+pub fn measure_with(
+    config: &Config,
+    after_repeat: &mut dyn FnMut(&SceneSpec, u32) -> Result<()>,
+) -> Result<Report> {
     ensure!(config.repeats >= 1, "at least one run is needed");
     let start = Instant::now();
     let threads = rayon::current_num_threads() as u32;
@@ -446,6 +523,7 @@ pub fn measure(config: &Config) -> Result<Report> {
                     run.accel = Some(accel);
                 }
             }
+            after_repeat(spec, r)?;
         }
 
         // The counted pass, over the same pixels as the timed runs.
@@ -598,6 +676,7 @@ pub fn measure(config: &Config) -> Result<Report> {
         records,
         paper: PAPER_TABLE2.to_vec(),
         notes,
+        peers: None,
         bench_s: start.elapsed().as_secs_f64(),
     })
 }

@@ -6,6 +6,8 @@
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod chart;
+mod peers;
 mod scaling;
 mod scenes;
 
@@ -24,7 +26,8 @@ enum Command {
     /// counts; `--check` verifies the files on disk instead.
     Scenes(scenes::Args),
     /// Measures the paper's Table 2 (build, render and total per scene and accelerator) and
-    /// writes target/bench/table2.{md,json}; `--quick` runs it small, in seconds.
+    /// writes target/bench/table2.{md,json}; `--quick` runs it small, in seconds; `--peers` adds
+    /// POV-Ray and Embree on the same job.
     Bench(bench::Args),
 }
 

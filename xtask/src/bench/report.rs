@@ -217,6 +217,9 @@ pub struct Report {
     pub notes: Vec<String>,
     /// Wall time of the whole bench.
     pub bench_s: f64,
+    /// `--peers`: POV-Ray and Embree on the same job, with sahara's `render` binary.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peers: Option<crate::peers::PeerReport>,
 }
 
 /// Seconds for a table cell: three significant figures, whole seconds from 100 s, with hours
@@ -435,6 +438,10 @@ impl Report {
         let _ = writeln!(s);
         for n in &self.notes {
             let _ = writeln!(s, "- {n}");
+        }
+        if let Some(peers) = &self.peers {
+            let _ = writeln!(s);
+            s.push_str(&peers.markdown(&self.machine, None));
         }
         s
     }
