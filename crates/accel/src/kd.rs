@@ -154,6 +154,17 @@ fn ordered_bits(x: Real) -> RealBits {
     }
 }
 
+/// The [`Real`] of an [`ordered_bits`] key.
+#[inline]
+fn from_ordered_bits(bits: RealBits) -> Real {
+    let sign: RealBits = 1 << (RealBits::BITS - 1);
+    Real::from_bits(if bits & sign != 0 {
+        bits & !sign
+    } else {
+        !bits
+    })
+}
+
 /// Positions of events: `-0` becomes `+0`, so that equal positions have equal keys.
 #[inline]
 pub(crate) fn event_pos(x: Real) -> Real {
@@ -277,14 +288,7 @@ fn packed_event(pos: Real, kind: u8) -> WideBits {
 /// The position and kind of a [`packed_event`].
 #[inline]
 fn unpack_event(key: WideBits) -> (Real, u8) {
-    let bits = (key >> 2) as RealBits;
-    let sign: RealBits = 1 << (RealBits::BITS - 1);
-    let raw = if bits & sign != 0 {
-        bits & !sign
-    } else {
-        !bits
-    };
-    (Real::from_bits(raw), (key & 3) as u8)
+    (from_ordered_bits((key >> 2) as RealBits), (key & 3) as u8)
 }
 
 /// The packed split events of clipped bounds `b` on axis `k`, appended to `list`.
@@ -359,6 +363,103 @@ pub(crate) type Item = (u32, Aabb);
 /// The tree is the same: the candidates, the cost and the classification are.
 pub(crate) const SORT_BELOW: usize = 256;
 
+/// Nodes of at most this many primitives find their plane by counting, for every candidate, the
+/// primitives on each side ([`count_axis`]): O(n^2) compares without branches beat a sort of
+/// `2n` events and a sweep for small `n`. The tree is the same.
+pub(crate) const COUNT_BELOW: usize = 32;
+
+/// The cheapest plane of one axis of a node of at most [`COUNT_BELOW`] primitives, offered to
+/// `best` as [`sweep`] would offer it: every candidate (each distinct bound) is counted against
+/// every primitive, `n_l` = bounds beginning below it, `n_r` = bounds ending above it (a flat
+/// box ends where it begins), `n_p` = flat boxes in it. Ties go where the sweep puts them: to
+/// the lowest position, and there to "planar left".
+fn count_axis(
+    cost: &SahCost,
+    cell: &Aabb,
+    k: usize,
+    items: &[Item],
+    best: &mut Option<SplitChoice>,
+) {
+    debug_assert!(items.len() <= COUNT_BELOW);
+    // Padding counts nowhere: it begins above and ends below every candidate, and is not flat.
+    let mut lo = [Real::INFINITY; COUNT_BELOW];
+    let mut hi = [Real::NEG_INFINITY; COUNT_BELOW];
+    let mut flat = [Real::NAN; COUNT_BELOW];
+    for (j, (_, b)) in items.iter().enumerate() {
+        let (l, h) = (event_pos(b.min[k]), event_pos(b.max[k]));
+        lo[j] = l;
+        hi[j] = h;
+        if l == h {
+            flat[j] = l;
+        }
+    }
+    let lanes = items.len().div_ceil(COUNT_LANES) * COUNT_LANES;
+    let (lo_n, hi_n, flat_n) = (&lo[..lanes], &hi[..lanes], &flat[..lanes]);
+    let axis = cost.axis(cell, k);
+    // The cheapest candidate as one key compared without branches: the cost's order bits,
+    // then the position's, then "planar right" after "planar left" (the sweep's first wins).
+    let mut best_key = (u64::MAX, WideBits::MAX);
+    for j in 0..items.len() {
+        for (x, is_hi) in [(lo[j], false), (hi[j], true)] {
+            if is_hi && x == lo[j] {
+                continue;
+            }
+            let (mut n_l, mut n_r, mut n_p) = (0u32, 0u32, 0u32);
+            for ((&l, &h), &f) in lo_n.iter().zip(hi_n).zip(flat_n) {
+                n_l += u32::from(l < x);
+                n_r += u32::from(h > x);
+                n_p += u32::from(f == x);
+            }
+            let (n_l, n_r, n_p) = (n_l as usize, n_r as usize, n_p as usize);
+            let left = axis.split(x, n_l + n_p, n_r);
+            let right = if n_p > 0 {
+                axis.split(x, n_l, n_r + n_p)
+            } else {
+                f64::INFINITY
+            };
+            let at = WideBits::from(ordered_bits(x)) << 1;
+            best_key = best_key
+                .min((ordered_cost(left), at))
+                .min((ordered_cost(right), at | 1));
+        }
+    }
+    if best_key.0 != u64::MAX {
+        SplitChoice::offer(
+            best,
+            SplitChoice {
+                cost: cost_from_ordered(best_key.0),
+                axis: k,
+                pos: from_ordered_bits((best_key.1 >> 1) as RealBits),
+                planar_left: best_key.1 & 1 == 0,
+            },
+        );
+    }
+}
+
+/// A cost as an unsigned key in the order of `total_cmp` (`u64::MAX` is above every cost).
+#[inline(always)]
+fn ordered_cost(c: f64) -> u64 {
+    let b = c.to_bits();
+    if b >> 63 != 0 {
+        !b
+    } else {
+        b | 1 << 63
+    }
+}
+
+/// The cost of an [`ordered_cost`] key.
+#[inline]
+fn cost_from_ordered(key: u64) -> f64 {
+    f64::from_bits(if key >> 63 != 0 {
+        key & !(1 << 63)
+    } else {
+        !key
+    })
+}
+
+/// [`count_axis`] counts in groups of this many primitives (vector lanes).
+const COUNT_LANES: usize = 8;
+
 /// Buffers of the per-node-sort builder, reused by all nodes of one subtree. A node's items are
 /// `items[start..]`; its children's are appended after them and dropped when built.
 #[derive(Default)]
@@ -400,20 +501,23 @@ pub(crate) fn build_subtree<S: PrimitiveSet + ?Sized>(
     prims: &S,
     params: &KdParams,
 ) -> (Subtree, Aabb) {
-    build_subtree_sorting_below(prims, params, SORT_BELOW)
+    build_subtree_sorting_below(prims, params, SORT_BELOW, COUNT_BELOW)
 }
 
 /// [`build_subtree`] with nodes of at most `sort_below` primitives built by sorting per node
-/// (tests pass 0 to run the event-splitting builder down to the leaves).
+/// (tests pass 0 to run the event-splitting builder down to the leaves), and of those, nodes of
+/// at most `count_below` by counting (tests pass 0 to sort everywhere).
 fn build_subtree_sorting_below<S: PrimitiveSet + ?Sized>(
     prims: &S,
     params: &KdParams,
     sort_below: usize,
+    count_below: usize,
 ) -> (Subtree, Aabb) {
     let (items, bounds) = bounded_items(prims);
     let builder = Builder {
         prims,
         sort_below,
+        count_below: count_below.min(COUNT_BELOW),
         cost: SahCost::new(params),
         max_depth: params
             .max_depth
@@ -475,6 +579,9 @@ pub(crate) struct Builder<'a, S: ?Sized> {
     pub prims: &'a S,
     /// Nodes of at most this many primitives sort their events per node ([`SORT_BELOW`]).
     pub sort_below: usize,
+    /// Nodes of at most this many primitives (and at most [`COUNT_BELOW`]) count the sides of
+    /// every candidate instead of sorting ([`count_axis`]).
+    pub count_below: usize,
     pub cost: SahCost,
     pub max_depth: u32,
 }
@@ -561,6 +668,10 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
         let mut best = None;
         for k in 0..3 {
             if !(cell.max[k] > cell.min[k]) {
+                continue;
+            }
+            if n <= self.count_below {
+                count_axis(&self.cost, cell, k, items, &mut best);
                 continue;
             }
             let events = &mut scratch.events;
@@ -918,10 +1029,10 @@ mod tests {
         ) {
             let params = KdParams { c_t, c_i: 20.0, empty_bonus: bonus, ..exact_params() };
             let naive = naive_build(&tris, &params);
-            // Sorting per node everywhere, splitting event lists everywhere, and a mix.
-            for sort_below in [usize::MAX, 0, 8] {
-                let (fast, _) = build_subtree_sorting_below(&tris, &params, sort_below);
-                prop_assert_eq!(&fast, &naive, "sort_below {}", sort_below);
+            // Sorting (or counting) per node everywhere, splitting event lists everywhere, a mix.
+            for (sort_below, count_below) in [(usize::MAX, 0), (usize::MAX, COUNT_BELOW), (0, 0), (8, 4)] {
+                let (fast, _) = build_subtree_sorting_below(&tris, &params, sort_below, count_below);
+                prop_assert_eq!(&fast, &naive, "sort_below {} count_below {}", sort_below, count_below);
             }
         }
 
@@ -933,9 +1044,9 @@ mod tests {
             let spheres: Vec<Sphere> = centres.into_iter().map(|c| Sphere::new(c, r)).collect();
             let params = exact_params();
             let naive = naive_build(&spheres, &params);
-            for sort_below in [usize::MAX, 0, 8] {
-                let (fast, _) = build_subtree_sorting_below(&spheres, &params, sort_below);
-                prop_assert_eq!(&fast, &naive, "sort_below {}", sort_below);
+            for (sort_below, count_below) in [(usize::MAX, 0), (usize::MAX, COUNT_BELOW), (0, 0), (8, 4)] {
+                let (fast, _) = build_subtree_sorting_below(&spheres, &params, sort_below, count_below);
+                prop_assert_eq!(&fast, &naive, "sort_below {} count_below {}", sort_below, count_below);
             }
         }
     }
@@ -958,7 +1069,7 @@ mod tests {
         let params = exact_params();
         let naive = naive_build(&tris, &params);
         for sort_below in [SORT_BELOW, 0] {
-            let (fast, _) = build_subtree_sorting_below(&tris, &params, sort_below);
+            let (fast, _) = build_subtree_sorting_below(&tris, &params, sort_below, COUNT_BELOW);
             assert!(fast.nodes.len() > 100);
             assert_eq!(fast, naive, "sort_below {sort_below}");
         }
