@@ -34,13 +34,6 @@ pub(crate) fn node<S: PrimitiveSet + ?Sized>(
     out: &mut Subtree,
 ) {
     if items.len() <= how.exact_below {
-        // The binned levels above cut straddlers' boxes at their planes only: clip them to the
-        // cell now, once, for the exact sweep (which clips its own straddlers as it goes).
-        let items: Items = items
-            .into_iter()
-            .map(|(i, _)| (i, b.prims.clipped_bounds(i, &cell)))
-            .filter(|(_, bx)| !bx.is_empty())
-            .collect();
         b.exact(&items, cell, depth, out);
         return;
     }
@@ -50,7 +43,7 @@ pub(crate) fn node<S: PrimitiveSet + ?Sized>(
     };
     let (k, s) = (split.axis, split.pos);
     let (left_cell, right_cell) = split_cell(&cell, k, s);
-    let (left, right) = partition(items, k, s);
+    let (left, right) = partition(b, items, k, s, &left_cell, &right_cell);
     let parallel = left.len() + right.len() > PARALLEL_MIN_PRIMS;
     out.push_inner(
         k,
@@ -147,15 +140,21 @@ fn bin_counts(bins: usize, items: &[(u32, Aabb)], cell: &Aabb) -> Vec<u32> {
 /// Nodes with more items than this bin them in parallel chunks.
 const PARALLEL_BIN_MIN: usize = 1 << 16;
 
-/// Sends each primitive to the children its box reaches into, cutting straddlers' boxes at the
-/// plane (a box, not the primitive, is clipped: no primitive test in the binned levels).
-fn partition(items: Items, k: usize, s: Real) -> (Items, Items) {
+/// Sends each primitive to the children its bounds reach into; straddlers are clipped again.
+fn partition<S: PrimitiveSet + ?Sized>(
+    b: &Builder<'_, S>,
+    items: Items,
+    k: usize,
+    s: Real,
+    left_cell: &Aabb,
+    right_cell: &Aabb,
+) -> (Items, Items) {
     if items.len() > PARALLEL_BIN_MIN {
         // One node at the top of the tree: partition chunks in parallel, then concatenate in
         // order (children keep their items ascending).
         let parts: Vec<(Items, Items)> = items
             .par_chunks(PARALLEL_BIN_MIN / 2)
-            .map(|chunk| partition_chunk(chunk, k, s))
+            .map(|chunk| partition_chunk(b, chunk, k, s, left_cell, right_cell))
             .collect();
         let (mut left, mut right) = (Vec::new(), Vec::new());
         for (l, r) in parts {
@@ -164,10 +163,17 @@ fn partition(items: Items, k: usize, s: Real) -> (Items, Items) {
         }
         return (left, right);
     }
-    partition_chunk(&items, k, s)
+    partition_chunk(b, &items, k, s, left_cell, right_cell)
 }
 
-fn partition_chunk(items: &[(u32, Aabb)], k: usize, s: Real) -> (Items, Items) {
+fn partition_chunk<S: PrimitiveSet + ?Sized>(
+    b: &Builder<'_, S>,
+    items: &[(u32, Aabb)],
+    k: usize,
+    s: Real,
+    left_cell: &Aabb,
+    right_cell: &Aabb,
+) -> (Items, Items) {
     let (mut left, mut right) = (
         Vec::with_capacity(items.len()),
         Vec::with_capacity(items.len()),
@@ -180,13 +186,14 @@ fn partition_chunk(items: &[(u32, Aabb)], k: usize, s: Real) -> (Items, Items) {
         } else if lo >= s {
             right.push((i, bx));
         } else {
-            // A straddler's box cut at the plane: it covers the primitive's part on each side
-            // (perhaps more; the exact clip waits for the exact sweep's nodes).
-            let (mut l, mut r) = (bx, bx);
-            l.max[k] = s;
-            r.min[k] = s;
-            left.push((i, l));
-            right.push((i, r));
+            let l = b.prims.clipped_bounds(i, left_cell);
+            if !l.is_empty() {
+                left.push((i, l));
+            }
+            let r = b.prims.clipped_bounds(i, right_cell);
+            if !r.is_empty() {
+                right.push((i, r));
+            }
         }
     }
     (left, right)
