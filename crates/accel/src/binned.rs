@@ -97,7 +97,7 @@ fn choose<S: PrimitiveSet + ?Sized>(
             );
         }
     }
-    best.filter(|c| c.cost < b.cost.leaf(n))
+    best.filter(|c| b.worth_splitting(c, cell, n))
 }
 
 /// Per axis `k`, the bins of the items' minima (`[2k * bins..][..bins]`) and maxima (the next

@@ -519,6 +519,11 @@ fn build_subtree_sorting_below<S: PrimitiveSet + ?Sized>(
         sort_below,
         count_below: count_below.min(COUNT_BELOW),
         cost: SahCost::new(params),
+        min_gain: match params.build {
+            KdBuild::Exact => 0.0,
+            KdBuild::Binned { .. } => crate::params::MIN_GAIN,
+        },
+        root_area: f64::from(bounds.surface_area()),
         max_depth: params
             .max_depth
             .unwrap_or_else(|| default_max_depth(items.len()))
@@ -584,6 +589,11 @@ pub(crate) struct Builder<'a, S: ?Sized> {
     pub count_below: usize,
     pub cost: SahCost,
     pub max_depth: u32,
+    /// A split is kept only when it lowers the tree's SAH cost (per ray entering the root) by
+    /// more than this ([`MIN_GAIN`] for the binned build, 0 for the exact one).
+    pub min_gain: f64,
+    /// Surface area of the root cell, which the gain of a split is relative to.
+    pub root_area: f64,
 }
 
 impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
@@ -682,7 +692,18 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
             events.sort_unstable();
             sweep_by(&self.cost, cell, k, events, n, &mut best, unpack_event);
         }
-        best.filter(|b| b.cost < self.cost.leaf(n))
+        best.filter(|b| self.worth_splitting(b, cell, n))
+    }
+
+    /// Whether the chosen plane beats a leaf, by more than [`Builder::min_gain`] of the whole
+    /// tree's cost: `(C_I N - cost) S(cell) / S(root)` is what the split saves per ray.
+    #[inline]
+    pub(crate) fn worth_splitting(&self, split: &SplitChoice, cell: &Aabb, n: usize) -> bool {
+        let leaf = self.cost.leaf(n);
+        split.cost < leaf
+            && (self.min_gain == 0.0
+                || (leaf - split.cost) * f64::from(cell.surface_area())
+                    > self.min_gain * self.root_area)
     }
 
     pub(crate) fn node(&self, node: Pending, out: &mut Subtree) {

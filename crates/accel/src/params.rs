@@ -82,6 +82,18 @@ pub const EXACT_BELOW: usize = 32;
 /// 256 bins a worse tree (planes off the primitives' boundaries in small nodes).
 pub const DEFAULT_BINS: u32 = 128;
 
+/// The default (binned) kd build makes a leaf of a node whose best split would lower the tree's
+/// SAH cost, per ray entering the root, by less than this (in the units of `C_T`, `C_I`):
+/// `(C_I N - cost) S(node) / S(root) <= MIN_GAIN`. Without it the SAH keeps cutting slivers of
+/// empty space off a few slanted triangles down to the depth limit: on the paper's tree, depths
+/// 27 to 31 hold 560 000 of 885 000 nodes for 0.01 % of the SAH cost. Measured (1024x1024 and
+/// 384x384 renders, interleaved): tree 885k -> 113k nodes, traversal steps per ray -1.4 %,
+/// intersection tests +12 %, render time unchanged within noise (median -9 % at 1 thread);
+/// balls 1.39M -> 0.89M nodes, steps -1.7 %, tests +8 %, render unchanged (median -3 %); 1e-5
+/// costs tree +80 % tests. The exact build ([`KdBuild::Exact`]) keeps the paper's rule (a leaf
+/// only when no plane beats `C_I N`).
+pub const MIN_GAIN: f64 = 1e-6;
+
 /// Options of the kd-tree build.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KdParams {
