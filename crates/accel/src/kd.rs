@@ -411,16 +411,13 @@ fn count_axis(
                 n_p += u32::from(f == x);
             }
             let (n_l, n_r, n_p) = (n_l as usize, n_r as usize, n_p as usize);
-            let left = axis.split(x, n_l + n_p, n_r);
-            let right = if n_p > 0 {
-                axis.split(x, n_l, n_r + n_p)
-            } else {
-                f64::INFINITY
-            };
             let at = WideBits::from(ordered_bits(x)) << 1;
-            best_key = best_key
-                .min((ordered_cost(left), at))
-                .min((ordered_cost(right), at | 1));
+            let mut key = (ordered_cost(axis.split(x, n_l + n_p, n_r)), at);
+            // Flat primitives in the plane are rare (never for spheres): a predictable branch.
+            if n_p > 0 {
+                key = key.min((ordered_cost(axis.split(x, n_l, n_r + n_p)), at | 1));
+            }
+            best_key = best_key.min(key);
         }
     }
     if best_key.0 != u64::MAX {
