@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 mod bench;
 mod scaling;
 mod scenes;
+mod tradeoff;
 
 #[derive(Parser, Debug)]
 #[command(name = "xtask", about = "sahara repository tasks")]
@@ -26,6 +27,9 @@ enum Command {
     /// Measures the paper's Table 2 (build, render and total per scene and accelerator) and
     /// writes target/bench/table2.{md,json}; `--quick` runs it small, in seconds.
     Bench(bench::Args),
+    /// Sweeps the speed/accuracy knobs and reports time against image error, plus the extremes
+    /// report; writes target/bench/tradeoff.{md,json,png}; `--quick` runs it small.
+    Tradeoff(tradeoff::Args),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -33,5 +37,6 @@ fn main() -> anyhow::Result<()> {
         Command::KdScaling(args) => scaling::run(&args),
         Command::Scenes(args) => scenes::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Tradeoff(args) => tradeoff::run(&args),
     }
 }
