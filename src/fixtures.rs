@@ -69,110 +69,9 @@ pub fn random_rays(n: usize, seed: u64) -> Vec<Ray> {
 /// so a pixel that sees a lit surface is positive and a shadowed one exactly black.
 pub mod extreme {
     use geometry::Vec3;
+    pub use glam::DVec3;
     use scene::{Light, Material, Mesh, Scene, SphereDesc};
     use shade::Camera;
-    use std::ops::{Add, Div, Index, Mul, Neg, Sub};
-
-    /// The few f64 vector operations the analytic expectations need (glam is not a
-    /// dependency of this package).
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct DVec3 {
-        pub x: f64,
-        pub y: f64,
-        pub z: f64,
-    }
-
-    impl DVec3 {
-        pub const ZERO: DVec3 = DVec3::new(0.0, 0.0, 0.0);
-        pub const X: DVec3 = DVec3::new(1.0, 0.0, 0.0);
-        pub const Y: DVec3 = DVec3::new(0.0, 1.0, 0.0);
-        pub const Z: DVec3 = DVec3::new(0.0, 0.0, 1.0);
-
-        pub const fn new(x: f64, y: f64, z: f64) -> DVec3 {
-            DVec3 { x, y, z }
-        }
-
-        pub fn dot(self, o: DVec3) -> f64 {
-            self.x * o.x + self.y * o.y + self.z * o.z
-        }
-
-        pub fn cross(self, o: DVec3) -> DVec3 {
-            DVec3::new(
-                self.y * o.z - self.z * o.y,
-                self.z * o.x - self.x * o.z,
-                self.x * o.y - self.y * o.x,
-            )
-        }
-
-        pub fn length_squared(self) -> f64 {
-            self.dot(self)
-        }
-
-        pub fn length(self) -> f64 {
-            self.length_squared().sqrt()
-        }
-
-        pub fn normalize(self) -> DVec3 {
-            self / self.length()
-        }
-
-        /// Rounded to f32.
-        pub fn as_vec3(self) -> Vec3 {
-            Vec3::new(self.x as f32, self.y as f32, self.z as f32)
-        }
-    }
-
-    impl From<Vec3> for DVec3 {
-        fn from(v: Vec3) -> DVec3 {
-            DVec3::new(v.x.into(), v.y.into(), v.z.into())
-        }
-    }
-
-    impl Add for DVec3 {
-        type Output = DVec3;
-        fn add(self, o: DVec3) -> DVec3 {
-            DVec3::new(self.x + o.x, self.y + o.y, self.z + o.z)
-        }
-    }
-
-    impl Sub for DVec3 {
-        type Output = DVec3;
-        fn sub(self, o: DVec3) -> DVec3 {
-            DVec3::new(self.x - o.x, self.y - o.y, self.z - o.z)
-        }
-    }
-
-    impl Mul<f64> for DVec3 {
-        type Output = DVec3;
-        fn mul(self, k: f64) -> DVec3 {
-            DVec3::new(self.x * k, self.y * k, self.z * k)
-        }
-    }
-
-    impl Div<f64> for DVec3 {
-        type Output = DVec3;
-        fn div(self, k: f64) -> DVec3 {
-            DVec3::new(self.x / k, self.y / k, self.z / k)
-        }
-    }
-
-    impl Neg for DVec3 {
-        type Output = DVec3;
-        fn neg(self) -> DVec3 {
-            DVec3::new(-self.x, -self.y, -self.z)
-        }
-    }
-
-    impl Index<usize> for DVec3 {
-        type Output = f64;
-        fn index(&self, k: usize) -> &f64 {
-            match k {
-                0 => &self.x,
-                1 => &self.y,
-                _ => &self.z,
-            }
-        }
-    }
 
     /// The background: no shaded pixel of these scenes can take this colour.
     pub const BACKGROUND: Vec3 = Vec3::new(0.25, 0.5, 1.0);
@@ -261,7 +160,7 @@ pub mod extreme {
         Scene {
             background: BACKGROUND,
             lights: vec![Light {
-                position: light,
+                position: dv(light),
                 color: None,
             }],
             materials: vec![Material::default()],
@@ -314,7 +213,7 @@ pub mod extreme {
             }
         }
         Mesh {
-            positions,
+            positions: positions.into_iter().map(dv).collect(),
             normals: None,
             triangles,
             material: 0,
@@ -392,8 +291,8 @@ pub mod extreme {
             scene: scene(
                 vec![],
                 vec![SphereDesc {
-                    center: c32,
-                    radius,
+                    center: dv(c32),
+                    radius: f64::from(radius),
                     material: 0,
                 }],
                 light.as_vec3(),
@@ -456,7 +355,7 @@ pub mod extreme {
             scene: scene(
                 vec![],
                 vec![SphereDesc {
-                    center: centre,
+                    center: dv(centre),
                     radius: 1.0,
                     material: 0,
                 }],
@@ -507,7 +406,7 @@ pub mod extreme {
             }
         });
         let mesh = Mesh {
-            positions: v.to_vec(),
+            positions: v.iter().copied().map(dv).collect(),
             normals: None,
             triangles: vec![[0, 1, 2]; copies.max(1) as usize],
             material: 0,
@@ -551,7 +450,7 @@ pub mod extreme {
             }
         }
         let mesh = Mesh {
-            positions,
+            positions: positions.into_iter().map(dv).collect(),
             normals: None,
             triangles,
             material: 0,
@@ -722,7 +621,7 @@ pub mod extreme {
             }
         }
         Mesh {
-            positions,
+            positions: positions.into_iter().map(dv).collect(),
             normals: None,
             triangles,
             material: 0,

@@ -8,79 +8,13 @@
 //! the children's lists. Only primitives that straddle the plane are clipped again; their few
 //! new events are sorted and merged in, so no list is ever re-sorted.
 
-use crate::tree::{
-    bounded_items, default_max_depth, split_cell, Subtree, Tree, MAX_TREE_DEPTH, PARALLEL_MIN_PRIMS,
+use super::geo::{Aabb, Real, RealBits, WideBits};
+use super::tree::{
+    bounded_items, default_max_depth, split_cell, Node, Subtree, Tree, MAX_TREE_DEPTH,
+    PARALLEL_MIN_PRIMS,
 };
-use crate::PrimitiveSet;
-use geometry::{Aabb, Real};
+use super::{KdBuild, KdParams, PrimitiveSet};
 use rayon::prelude::*;
-
-/// Options of the kd-tree build.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct KdParams {
-    /// Cost of one traversal step (`C_T`).
-    pub c_t: f32,
-    /// Cost of one ray/primitive intersection test (`C_I`).
-    pub c_i: f32,
-    /// Fraction of the cost taken off a split that leaves one side empty (and not flat);
-    /// 0 gives the paper's cost exactly.
-    pub empty_bonus: f32,
-    /// Depth limit; `None` takes [`default_max_depth`] of the primitive count.
-    pub max_depth: Option<u32>,
-    /// How candidate planes are found.
-    pub build: KdBuild,
-}
-
-impl Default for KdParams {
-    fn default() -> Self {
-        KdParams {
-            c_t: 15.0,
-            c_i: 20.0,
-            empty_bonus: 0.0,
-            max_depth: None,
-            build: KdBuild::Exact,
-        }
-    }
-}
-
-/// The kd build strategy: a speed knob only, the traversal stays exact either way.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KdBuild {
-    /// Every primitive boundary is a candidate (Wald & Havran 2006): the best SAH tree.
-    Exact,
-    /// Nodes with more than `exact_below` primitives evaluate the cost at `bins - 1` evenly
-    /// spaced planes per axis (binned SAH after Wald 2007 and Shevtsov et al. 2007); smaller
-    /// nodes use the exact sweep. Faster to build, slightly worse tree.
-    Binned { bins: u32, exact_below: u32 },
-}
-
-impl KdBuild {
-    /// Binned SAH with `bins` bins above [`crate::binned::EXACT_BELOW`] primitives.
-    pub fn binned(bins: u32) -> Self {
-        KdBuild::Binned {
-            bins,
-            exact_below: crate::binned::EXACT_BELOW as u32,
-        }
-    }
-}
-
-impl std::str::FromStr for KdBuild {
-    type Err = String;
-    /// `exact`, `binned` (32 bins) or `binned:BINS` with 2 <= BINS <= 1024.
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s.split_once(':') {
-            None if s == "exact" => Ok(KdBuild::Exact),
-            None if s == "binned" => Ok(KdBuild::binned(32)),
-            Some(("binned", n)) => match n.parse::<u32>() {
-                Ok(bins) if (2..=1024).contains(&bins) => Ok(KdBuild::binned(bins)),
-                _ => Err(format!("bins must be an integer in 2..=1024, found '{n}'")),
-            },
-            _ => Err(format!(
-                "unknown kd build '{s}' (expected exact, binned or binned:BINS)"
-            )),
-        }
-    }
-}
 
 /// The surface area heuristic, the paper's eq. (3):
 /// `K = C_T + C_I (S_L/S_V N_L + S_R/S_V N_R)`; a node is a leaf when no plane beats `C_I N`.
@@ -203,19 +137,20 @@ pub(crate) struct Event {
 
 impl Event {
     #[inline]
-    fn key(&self) -> (u32, u8, u32) {
+    fn key(&self) -> (RealBits, u8, u32) {
         (ordered_bits(self.pos), self.kind, self.prim)
     }
 }
 
-/// A total order on f32 as an unsigned key (the order of `f32::total_cmp`).
+/// A total order on [`Real`] as an unsigned key (the order of `total_cmp`).
 #[inline]
-fn ordered_bits(x: Real) -> u32 {
+fn ordered_bits(x: Real) -> RealBits {
     let b = x.to_bits();
-    if b >> 31 == 1 {
+    let sign: RealBits = 1 << (RealBits::BITS - 1);
+    if b & sign != 0 {
         !b
     } else {
-        b | (1 << 31)
+        b | sign
     }
 }
 
@@ -229,25 +164,31 @@ pub(crate) fn event_pos(x: Real) -> Real {
 #[inline]
 pub(crate) fn split_events(b: &Aabb, prim: u32, events: &mut [Vec<Event>; 3]) {
     for (k, list) in events.iter_mut().enumerate() {
-        let (lo, hi) = (event_pos(b.min[k]), event_pos(b.max[k]));
-        if lo == hi {
-            list.push(Event {
-                pos: lo,
-                prim,
-                kind: PLANAR,
-            });
-        } else {
-            list.push(Event {
-                pos: lo,
-                prim,
-                kind: START,
-            });
-            list.push(Event {
-                pos: hi,
-                prim,
-                kind: END,
-            });
-        }
+        axis_events(b, k, prim, list);
+    }
+}
+
+/// The split events of a primitive with clipped bounds `b` on axis `k`, appended to `list`.
+#[inline]
+fn axis_events(b: &Aabb, k: usize, prim: u32, list: &mut Vec<Event>) {
+    let (lo, hi) = (event_pos(b.min[k]), event_pos(b.max[k]));
+    if lo == hi {
+        list.push(Event {
+            pos: lo,
+            prim,
+            kind: PLANAR,
+        });
+    } else {
+        list.push(Event {
+            pos: lo,
+            prim,
+            kind: START,
+        });
+        list.push(Event {
+            pos: hi,
+            prim,
+            kind: END,
+        });
     }
 }
 
@@ -264,21 +205,40 @@ pub(crate) fn sweep(
     n: usize,
     best: &mut Option<SplitChoice>,
 ) {
+    sweep_by(cost, cell, k, events, n, best, |e| (e.pos, e.kind));
+}
+
+/// [`sweep`] over events in any sorted representation, read through `pos_kind`.
+#[inline(always)]
+fn sweep_by<E: Copy>(
+    cost: &SahCost,
+    cell: &Aabb,
+    k: usize,
+    events: &[E],
+    n: usize,
+    best: &mut Option<SplitChoice>,
+    pos_kind: impl Fn(E) -> (Real, u8),
+) {
     let axis = cost.axis(cell, k);
     let (mut n_l, mut n_r) = (0usize, n);
     let mut i = 0;
     while i < events.len() {
-        let pos = events[i].pos;
-        let count = |i: &mut usize, kind: u8| {
-            let start = *i;
-            while *i < events.len() && events[*i].pos == pos && events[*i].kind == kind {
-                *i += 1;
+        let pos = pos_kind(events[i]).0;
+        // The events at `pos` by kind; sorted, they come as ends, planar, starts.
+        let mut count = [0usize; 3];
+        while let Some(&e) = events.get(i) {
+            let (p, kind) = pos_kind(e);
+            if p != pos {
+                break;
             }
-            *i - start
-        };
-        let ends = count(&mut i, END);
-        let planar = count(&mut i, PLANAR);
-        let starts = count(&mut i, START);
+            count[kind as usize] += 1;
+            i += 1;
+        }
+        let [ends, planar, starts] = [
+            count[END as usize],
+            count[PLANAR as usize],
+            count[START as usize],
+        ];
         n_r -= planar + ends;
         let left = axis.split(pos, n_l + planar, n_r);
         SplitChoice::offer(
@@ -303,6 +263,39 @@ pub(crate) fn sweep(
             );
         }
         n_l += starts + planar;
+    }
+}
+
+/// An event of the per-node-sort builder packed into one sortable word: the position's order
+/// bits above the kind. The sweep needs no primitive, and one integer sorts fastest (a `u64`
+/// in the f32 build, a `u128` in the f64 build).
+#[inline]
+fn packed_event(pos: Real, kind: u8) -> WideBits {
+    (WideBits::from(ordered_bits(pos)) << 2) | WideBits::from(kind)
+}
+
+/// The position and kind of a [`packed_event`].
+#[inline]
+fn unpack_event(key: WideBits) -> (Real, u8) {
+    let bits = (key >> 2) as RealBits;
+    let sign: RealBits = 1 << (RealBits::BITS - 1);
+    let raw = if bits & sign != 0 {
+        bits & !sign
+    } else {
+        !bits
+    };
+    (Real::from_bits(raw), (key & 3) as u8)
+}
+
+/// The packed split events of clipped bounds `b` on axis `k`, appended to `list`.
+#[inline]
+fn packed_events(b: &Aabb, k: usize, list: &mut Vec<WideBits>) {
+    let (lo, hi) = (event_pos(b.min[k]), event_pos(b.max[k]));
+    if lo == hi {
+        list.push(packed_event(lo, PLANAR));
+    } else {
+        list.push(packed_event(lo, START));
+        list.push(packed_event(hi, END));
     }
 }
 
@@ -334,6 +327,44 @@ fn classify(events: &[Event], n: usize, split: &SplitChoice) -> Vec<Side> {
         }
     }
     side
+}
+
+/// Which children a primitive with clipped bounds `b` belongs to, from its bounds alone: the
+/// same answer [`classify`] reads from the events.
+#[inline]
+fn side_of(b: &Aabb, split: &SplitChoice) -> Side {
+    let (lo, hi) = (b.min[split.axis], b.max[split.axis]);
+    let s = split.pos;
+    if lo == hi {
+        if lo < s || (lo == s && split.planar_left) {
+            Side::Left
+        } else {
+            Side::Right
+        }
+    } else if hi <= s {
+        Side::Left
+    } else if lo >= s {
+        Side::Right
+    } else {
+        Side::Both
+    }
+}
+
+/// A primitive of a node with its bounds clipped to the node's cell.
+pub(crate) type Item = (u32, Aabb);
+
+/// Nodes of at most this many primitives are built by sorting their events afresh (the
+/// O(N log^2 N) variant of Wald & Havran, sec. 4.1) over one reused item buffer: for small nodes
+/// a sort of a few hundred events costs less than splitting sorted lists, and no node allocates.
+/// The tree is the same: the candidates, the cost and the classification are.
+pub(crate) const SORT_BELOW: usize = 256;
+
+/// Buffers of the per-node-sort builder, reused by all nodes of one subtree. A node's items are
+/// `items[start..]`; its children's are appended after them and dropped when built.
+#[derive(Default)]
+struct Scratch {
+    items: Vec<Item>,
+    events: Vec<WideBits>,
 }
 
 /// A node waiting to be built: its cell, its primitives (global indices, ascending) and their
@@ -369,9 +400,20 @@ pub(crate) fn build_subtree<S: PrimitiveSet + ?Sized>(
     prims: &S,
     params: &KdParams,
 ) -> (Subtree, Aabb) {
+    build_subtree_sorting_below(prims, params, SORT_BELOW)
+}
+
+/// [`build_subtree`] with nodes of at most `sort_below` primitives built by sorting per node
+/// (tests pass 0 to run the event-splitting builder down to the leaves).
+fn build_subtree_sorting_below<S: PrimitiveSet + ?Sized>(
+    prims: &S,
+    params: &KdParams,
+    sort_below: usize,
+) -> (Subtree, Aabb) {
     let (items, bounds) = bounded_items(prims);
     let builder = Builder {
         prims,
+        sort_below,
         cost: SahCost::new(params),
         max_depth: params
             .max_depth
@@ -380,19 +422,36 @@ pub(crate) fn build_subtree<S: PrimitiveSet + ?Sized>(
     };
     let mut out = Subtree::default();
     match params.build {
-        KdBuild::Exact => builder.node(Pending::from_items(bounds, &items, 0), &mut out),
+        KdBuild::Exact => builder.exact(&items, bounds, 0, &mut out),
         KdBuild::Binned { bins, exact_below } => {
-            let how = crate::binned::Binning {
+            let how = super::binned::Binning {
                 bins: bins.max(2) as usize,
                 exact_below: exact_below as usize,
             };
-            crate::binned::node(&builder, &how, items, bounds, 0, &mut out)
+            super::binned::node(&builder, &how, items, bounds, 0, &mut out)
         }
     }
     (out, bounds)
 }
 
 impl Pending {
+    /// The node's primitives with their clipped bounds, read back from the events.
+    fn items(&self) -> Vec<Item> {
+        let mut items: Vec<Item> = self.prims.iter().map(|&i| (i, Aabb::EMPTY)).collect();
+        for (k, list) in self.events.iter().enumerate() {
+            for e in list {
+                let b = &mut items[e.prim as usize].1;
+                if e.kind != END {
+                    b.min[k] = e.pos;
+                }
+                if e.kind != START {
+                    b.max[k] = e.pos;
+                }
+            }
+        }
+        items
+    }
+
     /// A node for the exact sweep from primitives (ascending) and their clipped bounds.
     pub(crate) fn from_items(cell: Aabb, items: &[(u32, Aabb)], depth: u32) -> Self {
         let mut node = Pending {
@@ -414,12 +473,113 @@ impl Pending {
 
 pub(crate) struct Builder<'a, S: ?Sized> {
     pub prims: &'a S,
+    /// Nodes of at most this many primitives sort their events per node ([`SORT_BELOW`]).
+    pub sort_below: usize,
     pub cost: SahCost,
     pub max_depth: u32,
 }
 
 impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
+    /// Builds the subtree of `cell` over `items` (ascending indices, clipped bounds) with the
+    /// exact sweep: by sorting per node when small, by splitting sorted event lists otherwise.
+    pub(crate) fn exact(&self, items: &[Item], cell: Aabb, depth: u32, out: &mut Subtree) {
+        if items.len() <= self.sort_below {
+            let mut scratch = Scratch::default();
+            scratch.items.extend_from_slice(items);
+            self.sorted_node(&mut scratch, 0, cell, depth, out);
+        } else {
+            self.node(Pending::from_items(cell, items, depth), out);
+        }
+    }
+
+    /// Builds the node over `scratch.items[start..]`, and drops those items.
+    fn sorted_node(
+        &self,
+        scratch: &mut Scratch,
+        start: usize,
+        cell: Aabb,
+        depth: u32,
+        out: &mut Subtree,
+    ) {
+        let Some(split) = self.choose_sorted(scratch, start, &cell, depth) else {
+            out.push_leaf(scratch.items[start..].iter().map(|it| it.0));
+            scratch.items.truncate(start);
+            return;
+        };
+        let (left_cell, right_cell) = split_cell(&cell, split.axis, split.pos);
+        // Right items first, then left ones: the left child is built first and, once built,
+        // leaves the right child's items at the end of the buffer.
+        let end = scratch.items.len();
+        self.push_side(scratch, start..end, &split, Side::Right, &right_cell);
+        let mid = scratch.items.len();
+        self.push_side(scratch, start..end, &split, Side::Left, &left_cell);
+        let at = out.nodes.len();
+        out.nodes.push(Node::leaf(0, 0));
+        self.sorted_node(scratch, mid, left_cell, depth + 1, out);
+        let right_index = out.nodes.len() as u32;
+        self.sorted_node(scratch, end, right_cell, depth + 1, out);
+        out.nodes[at] = Node::inner(split.axis, split.pos, right_index);
+        scratch.items.truncate(start);
+    }
+
+    /// Appends the items of `range` that go to `want` (straddlers clipped to `child`) in order.
+    fn push_side(
+        &self,
+        scratch: &mut Scratch,
+        range: std::ops::Range<usize>,
+        split: &SplitChoice,
+        want: Side,
+        child: &Aabb,
+    ) {
+        for j in range {
+            let (i, b) = scratch.items[j];
+            let side = side_of(&b, split);
+            if side == want {
+                scratch.items.push((i, b));
+            } else if side == Side::Both {
+                let clipped = self.prims.clipped_bounds(i, child);
+                if !clipped.is_empty() {
+                    scratch.items.push((i, clipped));
+                }
+            }
+        }
+    }
+
+    /// The cheapest plane of the node over `scratch.items[start..]`, sorting each axis's events.
+    fn choose_sorted(
+        &self,
+        scratch: &mut Scratch,
+        start: usize,
+        cell: &Aabb,
+        depth: u32,
+    ) -> Option<SplitChoice> {
+        let items = &scratch.items[start..];
+        let n = items.len();
+        if n == 0 || depth >= self.max_depth || !(cell.surface_area() > 0.0) {
+            return None;
+        }
+        let mut best = None;
+        for k in 0..3 {
+            if !(cell.max[k] > cell.min[k]) {
+                continue;
+            }
+            let events = &mut scratch.events;
+            events.clear();
+            for (_, b) in items {
+                packed_events(b, k, events);
+            }
+            events.sort_unstable();
+            sweep_by(&self.cost, cell, k, events, n, &mut best, unpack_event);
+        }
+        best.filter(|b| b.cost < self.cost.leaf(n))
+    }
+
     pub(crate) fn node(&self, node: Pending, out: &mut Subtree) {
+        if node.prims.len() <= self.sort_below {
+            let items = node.items();
+            self.exact(&items, node.cell, node.depth, out);
+            return;
+        }
         let Some(split) = self.choose(&node) else {
             out.push_leaf(node.prims);
             return;
@@ -600,10 +760,18 @@ fn split_events_in_order(
 
 #[cfg(test)]
 mod tests {
+    use super::super::tree::Node;
     use super::*;
-    use crate::tree::Node;
     use geometry::{Sphere, Triangle, Vec3};
     use proptest::prelude::*;
+
+    /// The default parameters with the exact sweep at every node (the reference builder's).
+    fn exact_params() -> KdParams {
+        KdParams {
+            build: KdBuild::Exact,
+            ..KdParams::default()
+        }
+    }
 
     /// The reference builder: at every node, every candidate plane is counted by looking at every
     /// primitive (O(N^2) per node). It shares only the cost function and the rule for which
@@ -748,10 +916,13 @@ mod tests {
             bonus in prop_oneof![Just(0.0f32), Just(0.8)],
             c_t in prop_oneof![Just(1.0f32), Just(15.0)],
         ) {
-            let params = KdParams { c_t, c_i: 20.0, empty_bonus: bonus, ..KdParams::default() };
-            let (fast, _) = build_subtree(&tris, &params);
+            let params = KdParams { c_t, c_i: 20.0, empty_bonus: bonus, ..exact_params() };
             let naive = naive_build(&tris, &params);
-            prop_assert_eq!(fast, naive);
+            // Sorting per node everywhere, splitting event lists everywhere, and a mix.
+            for sort_below in [usize::MAX, 0, 8] {
+                let (fast, _) = build_subtree_sorting_below(&tris, &params, sort_below);
+                prop_assert_eq!(&fast, &naive, "sort_below {}", sort_below);
+            }
         }
 
         #[test]
@@ -760,8 +931,12 @@ mod tests {
             r in 0.05f32..1.0,
         ) {
             let spheres: Vec<Sphere> = centres.into_iter().map(|c| Sphere::new(c, r)).collect();
-            let params = KdParams::default();
-            prop_assert_eq!(build_subtree(&spheres, &params).0, naive_build(&spheres, &params));
+            let params = exact_params();
+            let naive = naive_build(&spheres, &params);
+            for sort_below in [usize::MAX, 0, 8] {
+                let (fast, _) = build_subtree_sorting_below(&spheres, &params, sort_below);
+                prop_assert_eq!(&fast, &naive, "sort_below {}", sort_below);
+            }
         }
     }
 
@@ -780,10 +955,13 @@ mod tests {
             );
             tris.push(Triangle::new(p, p + Vec3::X * 0.1, p + Vec3::Y * 0.1));
         }
-        let params = KdParams::default();
-        let (fast, _) = build_subtree(&tris, &params);
-        assert!(fast.nodes.len() > 100);
-        assert_eq!(fast, naive_build(&tris, &params));
+        let params = exact_params();
+        let naive = naive_build(&tris, &params);
+        for sort_below in [SORT_BELOW, 0] {
+            let (fast, _) = build_subtree_sorting_below(&tris, &params, sort_below);
+            assert!(fast.nodes.len() > 100);
+            assert_eq!(fast, naive, "sort_below {sort_below}");
+        }
     }
 
     #[test]
@@ -863,6 +1041,18 @@ mod tests {
         assert!(ordered_bits(-1.0) < ordered_bits(-0.5));
         assert!(ordered_bits(-0.5) < ordered_bits(0.0));
         assert!(ordered_bits(0.0) < ordered_bits(f32::INFINITY));
+        // Packed events keep position and kind, and sort by position, then kind.
+        let xs = [f32::NEG_INFINITY, -3.5, -1e-30, 0.0, 1e-30, 2.0, f32::MAX];
+        for (i, &x) in xs.iter().enumerate() {
+            for kind in [END, PLANAR, START] {
+                assert_eq!(unpack_event(packed_event(x, kind)), (x, kind));
+            }
+            if let Some(&y) = xs.get(i + 1) {
+                assert!(packed_event(x, START) < packed_event(y, END));
+            }
+            assert!(packed_event(x, END) < packed_event(x, PLANAR));
+            assert!(packed_event(x, PLANAR) < packed_event(x, START));
+        }
         // A sphere with NaN bounds is left out of the tree instead of poisoning it.
         let spheres = vec![
             Sphere::new(Vec3::ZERO, 1.0),
@@ -909,7 +1099,7 @@ mod tests {
             );
             tris.push(Triangle::new(p, p + Vec3::X * 0.2, p + Vec3::Z * 0.2));
         }
-        let exact = KdTree::build(&tris, &KdParams::default()).tree().stats();
+        let exact = KdTree::build(&tris, &exact_params()).tree().stats();
         let params = KdParams {
             build: KdBuild::binned(32),
             ..KdParams::default()
