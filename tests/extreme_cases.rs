@@ -125,14 +125,12 @@ fn grazing_light_on_large_spheres_casts_no_acne() {
     }
 }
 
-/// Known to fail (measured at 65x65: 6 acne pixels of 723 lit at r = 1e3, 12 at r = 1e5):
-/// a large sphere whose lit cap lies near the plane y = 0. The hit point reprojected onto the
-/// sphere (`centre + n r`) carries an error of the order of ulp(r) in y, but
-/// `offset_ray_origin` moves y by 256 ulps of y itself, which near 0 is far less, so the
-/// shadow ray starts inside the sphere. Run with `cargo test --release --test extreme_cases --
-/// --ignored` once the offset scales with the primitive's magnitude.
+/// A large sphere whose lit cap lies near the plane y = 0. The hit point reprojected onto the
+/// sphere (`centre + n r`) carries an error of the order of ulp(r) in y; an offset of 256 ulps
+/// of y itself (Ray Tracing Gems ch. 6 alone) is far less near 0, and the shadow ray started
+/// inside the sphere: 6 acne pixels of 723 lit at r = 1e3, 12 at r = 1e5 (65x65). The offset
+/// now first clears the point's error box, sized from the sphere (`HIT_POINT_REL_ERROR`).
 #[test]
-#[ignore = "known shadow acne on large spheres near a coordinate plane (issue 6)"]
 fn grazing_light_on_a_large_sphere_at_a_coordinate_plane_casts_no_acne() {
     for radius in [1e3, 1e5] {
         let case = extreme::grazing_sphere_at_plane(radius, SIZE);

@@ -68,21 +68,27 @@ impl<'a> Whitted<'a> {
         let s = w.surface(ray, &hit);
         let m = &w.materials()[s.material];
         let n = s.shading_normal;
-        let origin = offset_ray_origin(s.position, s.geometric_normal);
+        let origin = offset_ray_origin(s.position, s.geometric_normal, s.position_error);
         let refl = ray.dir - n * (2.0 * ray.dir.dot(n));
 
         let mut color = Color::ZERO;
         for light in w.lights() {
-            let to_light = light.position - origin;
-            let dist = to_light.length();
-            let l = to_light / dist;
+            // Shading sees the light from the surface point itself; only the shadow ray starts
+            // at the offset origin (an offset can be large against a light that grazes the
+            // surface, and must not turn it away).
+            let l = (light.position - s.position).normalize_or_zero();
             let ndl = n.dot(l);
-            // NaN (a light at the origin itself) is skipped too.
+            // NaN or zero (a light at the point itself) is skipped too.
             if ndl.is_nan() || ndl <= 0.0 {
                 continue;
             }
+            let to_light = light.position - origin;
+            let dist = to_light.length();
+            if !(dist > 0.0) {
+                continue;
+            }
             tally.rays.shadow += 1;
-            let shadow = Ray::new(origin, l);
+            let shadow = Ray::new(origin, to_light / dist);
             if self.accel.occluded_counted(
                 w,
                 &shadow,

@@ -3,6 +3,7 @@
 use super::acc::PrimitiveSet;
 use super::geo::{
     vec3_from_f32, vec3_from_f64, Aabb, Hit, Primitive, Ray, Real, Sphere, Triangle, Vec3,
+    HIT_POINT_REL_ERROR,
 };
 use crate::{light_intensity, Color, WorldError};
 use scene::{Material, Scene};
@@ -52,8 +53,10 @@ struct SmoothRun {
 /// What shading needs to know about the surface at a hit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfacePoint {
-    /// The hit point `ray.at(t)`.
+    /// The hit point, from the primitive's own coordinates (see [`World::surface`]).
     pub position: Vec3,
+    /// A bound on the absolute error of each coordinate of `position`.
+    pub position_error: Real,
     /// The unit geometric normal, facing the incoming ray (two-sided shading).
     pub geometric_normal: Vec3,
     /// The unit shading normal: the interpolated vertex normal of a smooth triangle, else the
@@ -321,15 +324,21 @@ impl World {
     /// large triangles seen from afar shadow themselves (acne).
     pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
         let t_count = self.triangles.len() as u32;
-        let (position, (mut ng, n)) = if hit.prim < t_count {
+        let (position, magnitude, (mut ng, n)) = if hit.prim < t_count {
             let tri = &self.triangles[hit.prim as usize];
             let w0 = 1.0 - hit.u - hit.v;
             let position = tri.v[0] * w0 + tri.v[1] * hit.u + tri.v[2] * hit.v;
-            (position, self.triangle_normals(tri, hit))
+            let magnitude = tri.v[0].abs().max(tri.v[1].abs()).max(tri.v[2].abs());
+            (
+                position,
+                magnitude.max_element(),
+                self.triangle_normals(tri, hit),
+            )
         } else {
             let s = &self.spheres[(hit.prim - t_count) as usize];
             let ng = (ray.at(hit.t) - s.center).normalize_or_zero();
-            (s.center + ng * s.radius, (ng, ng))
+            let magnitude = s.center.abs().max_element() + s.radius;
+            (s.center + ng * s.radius, magnitude, (ng, ng))
         };
         if ng.dot(ray.dir) > 0.0 {
             ng = -ng;
@@ -337,6 +346,7 @@ impl World {
         let n = if n.dot(ng) < 0.0 { -n } else { n };
         SurfacePoint {
             position,
+            position_error: HIT_POINT_REL_ERROR * magnitude,
             geometric_normal: ng,
             shading_normal: n,
             material: self.material_of(hit.prim),
