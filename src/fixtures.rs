@@ -117,6 +117,18 @@ pub mod extreme {
     }
 
     impl Case {
+        /// [`Case::camera`] in double precision: the same view (the scene's camera), with the
+        /// f64 camera's rays.
+        pub fn camera64(&self) -> shade::double::Camera {
+            let view = self
+                .scene
+                .camera
+                .as_ref()
+                .expect("every case has its camera");
+            shade::double::Camera::from_scene(view, self.camera.width(), self.camera.height())
+                .expect("the f32 camera of the same view exists")
+        }
+
         /// Checks `pixels` (the film of [`Case::camera`]) against the expectations.
         pub fn check(&self, pixels: &[Vec3]) -> Check {
             self.check_lit(pixels, |p| p != Vec3::ZERO)
@@ -156,8 +168,29 @@ pub mod extreme {
         DVec3::from(v)
     }
 
-    fn scene(meshes: Vec<Mesh>, spheres: Vec<SphereDesc>, light: Vec3) -> Scene {
+    /// The look-at camera of a case (y up, square image of edge `size`), and the same view as
+    /// the scene's camera, from which [`Case::camera64`] builds the f64 camera: both precisions
+    /// see the scene from the same (f32-exact) place.
+    fn look_at(from: Vec3, at: Vec3, fov_y_deg: f32, size: u32) -> (Camera, scene::Camera) {
+        let view = scene::Camera {
+            from: dv(from),
+            at: dv(at),
+            up: DVec3::Y,
+            fov_y_deg: f64::from(fov_y_deg),
+            hither: 0.0,
+        };
+        let camera = Camera::from_scene(&view, size, size).unwrap();
+        (camera, view)
+    }
+
+    fn scene(
+        meshes: Vec<Mesh>,
+        spheres: Vec<SphereDesc>,
+        light: Vec3,
+        view: scene::Camera,
+    ) -> Scene {
         Scene {
+            camera: Some(view),
             background: BACKGROUND,
             lights: vec![Light {
                 position: dv(light),
@@ -251,7 +284,7 @@ pub mod extreme {
         let n = if n.y < 0.0 { -n } else { n };
         let light = (dv(c) - dv(u).normalize() * 1500.0 + n * 0.1).as_vec3();
         let from = (dv(c) + n * 1200.0 + dv(u) * 0.8 + dv(v) * 1.3).as_vec3();
-        let camera = Camera::look_at(from, c, Vec3::Y, 70.0, size, size).unwrap();
+        let (camera, view) = look_at(from, c, 70.0, size);
         let l = dv(light);
         let expect = expect(&camera, |o, d| match plane_hit(o, d, dv(c), dv(u), dv(v)) {
             Some((s, t, p)) if s.abs() < 0.99 && t.abs() < 0.99 => {
@@ -263,7 +296,7 @@ pub mod extreme {
         });
         Case {
             name: "grazing plane",
-            scene: scene(vec![quad(c, u, v, 1)], vec![], light),
+            scene: scene(vec![quad(c, u, v, 1)], vec![], light, view),
             camera,
             expect,
         }
@@ -280,8 +313,7 @@ pub mod extreme {
         let light = top + DVec3::new(0.6 * r, 0.002 * r, 0.0);
         let from = top + DVec3::new(-0.3 * r, 0.5 * r, 0.4 * r);
         let at = top + DVec3::new(0.1 * r, 0.0, 0.0);
-        let camera =
-            Camera::look_at(from.as_vec3(), at.as_vec3(), Vec3::Y, 60.0, size, size).unwrap();
+        let (camera, view) = look_at(from.as_vec3(), at.as_vec3(), 60.0, size);
         let c32 = centre.as_vec3();
         let (c, r) = (dv(c32), f64::from(radius));
         let l = dv(light.as_vec3());
@@ -296,6 +328,7 @@ pub mod extreme {
                     material: 0,
                 }],
                 light.as_vec3(),
+                view,
             ),
             camera,
             expect,
@@ -345,8 +378,7 @@ pub mod extreme {
     pub fn one_sphere(size: u32) -> Case {
         let centre = Vec3::new(0.5, -0.25, 0.125);
         let light = Vec3::new(3.0, 4.0, 5.0);
-        let camera =
-            Camera::look_at(Vec3::new(1.0, 0.5, 4.0), centre, Vec3::Y, 40.0, size, size).unwrap();
+        let (camera, view) = look_at(Vec3::new(1.0, 0.5, 4.0), centre, 40.0, size);
         let expect = expect(&camera, |o, d| {
             sphere_expect(o, d, dv(centre), 1.0, dv(light), 0.02)
         });
@@ -360,6 +392,7 @@ pub mod extreme {
                     material: 0,
                 }],
                 light,
+                view,
             ),
             camera,
             expect,
@@ -375,15 +408,7 @@ pub mod extreme {
             Vec3::new(0.0, 1.25, -0.5),
         ];
         let light = Vec3::new(-1.0, 2.0, 6.0);
-        let camera = Camera::look_at(
-            Vec3::new(0.5, 0.25, 4.0),
-            Vec3::ZERO,
-            Vec3::Y,
-            50.0,
-            size,
-            size,
-        )
-        .unwrap();
+        let (camera, view) = look_at(Vec3::new(0.5, 0.25, 4.0), Vec3::ZERO, 50.0, size);
         let (a, b, c) = (dv(v[0]), dv(v[1]), dv(v[2]));
         let n = (b - a).cross(c - a).normalize();
         let expect = expect(&camera, |o, d| {
@@ -417,7 +442,7 @@ pub mod extreme {
             } else {
                 "one triangle"
             },
-            scene: scene(vec![mesh], vec![], light),
+            scene: scene(vec![mesh], vec![], light, view),
             camera,
             expect,
         }
@@ -459,15 +484,7 @@ pub mod extreme {
         let elev = 3.0f64.to_radians();
         let dist = f64::from(half) * 1.2;
         let from = DVec3::new(0.0, dist * elev.sin(), dist * elev.cos()).as_vec3();
-        let camera = Camera::look_at(
-            from,
-            Vec3::new(0.0, 0.0, -half * 0.3),
-            Vec3::Y,
-            30.0,
-            size,
-            size,
-        )
-        .unwrap();
+        let (camera, view) = look_at(from, Vec3::new(0.0, 0.0, -half * 0.3), 30.0, size);
         let expect = expect(&camera, |o, d| {
             let Some((_, _, p)) = plane_hit(o, d, DVec3::ZERO, DVec3::X, DVec3::Z) else {
                 return Expect::Background;
@@ -499,7 +516,7 @@ pub mod extreme {
         });
         Case {
             name: "flat checkerboard",
-            scene: scene(vec![mesh], vec![], light),
+            scene: scene(vec![mesh], vec![], light, view),
             camera,
             expect,
         }
@@ -522,8 +539,7 @@ pub mod extreme {
         let meshes = faces.iter().map(|&(c, u, v)| quad(c, u, v, n)).collect();
         let light = Vec3::new(3.0, 4.0, 6.0);
         let from = Vec3::new(1.0, 1.0, 5.0);
-        let camera =
-            Camera::look_at(from, Vec3::new(1.0, 1.0, 0.0), Vec3::Y, 60.0, size, size).unwrap();
+        let (camera, view) = look_at(from, Vec3::new(1.0, 1.0, 0.0), 60.0, size);
         let expect = expect(&camera, |o, d| {
             // Slab test against the box, with margins.
             let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
@@ -578,7 +594,7 @@ pub mod extreme {
         });
         Case {
             name: "rays in split planes",
-            scene: scene(meshes, vec![], light),
+            scene: scene(meshes, vec![], light, view),
             camera,
             expect,
         }
@@ -635,19 +651,11 @@ pub mod extreme {
         let center = Vec3::new(3.1, -2.7, 5.3);
         let mesh = uv_sphere(center, 7.0, rings, rings - 1);
         let light = center + Vec3::new(0.5, 0.3, -0.2);
-        let camera = Camera::look_at(
-            center,
-            center + Vec3::new(1.0, 1.0, 1.0),
-            Vec3::Y,
-            120.0,
-            size,
-            size,
-        )
-        .unwrap();
+        let (camera, view) = look_at(center, center + Vec3::new(1.0, 1.0, 1.0), 120.0, size);
         let expect = vec![Expect::Lit; (size * size) as usize];
         Case {
             name: "closed mesh, inside",
-            scene: scene(vec![mesh], vec![], light),
+            scene: scene(vec![mesh], vec![], light, view),
             camera,
             expect,
         }
@@ -661,7 +669,7 @@ pub mod extreme {
         let mesh = uv_sphere(center, r, rings, rings - 1);
         let light = center + Vec3::new(20.0, 30.0, 40.0);
         let from = center + Vec3::new(0.0, 0.0, 30.0);
-        let camera = Camera::look_at(from, center, Vec3::Y, 40.0, size, size).unwrap();
+        let (camera, view) = look_at(from, center, 40.0, size);
         let margin = 4.0 * std::f64::consts::PI / f64::from(rings);
         let expect = expect(&camera, |o, d| {
             match sphere_expect(o, d, dv(center), f64::from(r), dv(light), margin) {
@@ -681,7 +689,7 @@ pub mod extreme {
         });
         Case {
             name: "closed mesh, outside",
-            scene: scene(vec![mesh], vec![], light),
+            scene: scene(vec![mesh], vec![], light, view),
             camera,
             expect,
         }
@@ -707,6 +715,157 @@ pub mod extreme {
     }
 }
 
+/// The example scene (`assets/example.nff`) scaled and moved away from the origin (issue 6):
+/// every position, centre, radius, camera and light of the file mapped by `p * scale + offset`
+/// in f64, so that every placement shows the same picture and any difference between their
+/// images is the renderer's numerics. Shared by `tests/scale_extremes.rs` and the scale/offset
+/// table of `cargo xtask tradeoff`.
+pub mod scaled {
+    pub use glam::DVec3;
+    use glam::Vec3;
+    use scene::Scene;
+
+    /// The image size of the comparison.
+    pub const WIDTH: u32 = 80;
+    pub const HEIGHT: u32 = 60;
+    /// The scales, about the origin.
+    pub const SCALES: [f64; 5] = [1e-6, 1e-3, 1.0, 1e3, 1e6];
+    /// The distances of the translations (at scale 1).
+    pub const OFFSETS: [f64; 6] = [1e2, 1e3, 1e4, 1e5, 1e6, 1e7];
+    /// The direction of the translations: a unit vector (exactly, in f64 up to rounding) with
+    /// all three coordinates large, so that every coordinate of the moved scene is about the
+    /// distance.
+    pub const DIRECTION: DVec3 = DVec3::new(0.48, 0.6, -0.64);
+
+    /// One placement of the example scene.
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct Placement {
+        pub name: String,
+        pub scale: f64,
+        /// Distance along [`DIRECTION`].
+        pub offset: f64,
+    }
+
+    impl Placement {
+        /// The scale-1, offset-0 placement: the reference picture.
+        pub fn is_identity(&self) -> bool {
+            self.scale == 1.0 && self.offset == 0.0
+        }
+
+        pub fn translation(&self) -> DVec3 {
+            DIRECTION * self.offset
+        }
+    }
+
+    /// Every scale at offset 0 (scale 1 being the reference), then every offset at scale 1.
+    pub fn placements() -> Vec<Placement> {
+        let scales = SCALES.iter().map(|&scale| Placement {
+            name: format!("scale {scale:e}"),
+            scale,
+            offset: 0.0,
+        });
+        let offsets = OFFSETS.iter().map(|&offset| Placement {
+            name: format!("offset {offset:e}"),
+            scale: 1.0,
+            offset,
+        });
+        scales.chain(offsets).collect()
+    }
+
+    /// `assets/example.nff`, loaded with `scene::load`.
+    pub fn example() -> Scene {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/example.nff");
+        scene::load(std::path::Path::new(path)).unwrap_or_else(|e| panic!("{path}: {e}"))
+    }
+
+    /// `scene` with every point `p` mapped to `p * scale + offset` and every length times
+    /// `scale` (radii, the camera's near distance), in f64; directions (the camera's up,
+    /// normals), the field of view, colours and materials unchanged.
+    pub fn transform(scene: &Scene, scale: f64, offset: DVec3) -> Scene {
+        let at = |p: DVec3| p * scale + offset;
+        let mut out = scene.clone();
+        if let Some(c) = out.camera.as_mut() {
+            c.from = at(c.from);
+            c.at = at(c.at);
+            c.hither *= scale;
+        }
+        for l in &mut out.lights {
+            l.position = at(l.position);
+        }
+        for m in &mut out.meshes {
+            for p in &mut m.positions {
+                *p = at(*p);
+            }
+        }
+        for s in &mut out.spheres {
+            s.center = at(s.center);
+            s.radius *= scale;
+        }
+        out
+    }
+
+    /// The example scene at `placement`.
+    pub fn scene(placement: &Placement) -> Scene {
+        transform(&example(), placement.scale, placement.translation())
+    }
+
+    /// The sRGB transfer function (IEC 61966-2-1) of a linear value clamped to `[0, 1]`.
+    pub fn srgb(c: f32) -> f64 {
+        let c = f64::from(c).clamp(0.0, 1.0);
+        if c.is_nan() {
+            0.0
+        } else if c <= 0.003_130_8 {
+            12.92 * c
+        } else {
+            1.055 * c.powf(1.0 / 2.4) - 0.055
+        }
+    }
+
+    /// How an image differs from the reference picture.
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    pub struct Diff {
+        /// The largest channel difference in linear RGB.
+        pub max_error: f64,
+        /// Pixels one of whose sRGB-encoded channels differs by more than 1/255.
+        pub differing: usize,
+        /// Of those, pixels where one image shows the background and the other a surface
+        /// (holes, spills, misplaced silhouettes).
+        pub geometry: usize,
+        /// Of the rest, pixels darker (sum of channels) than the reference: surplus shadow,
+        /// acne; and lighter: missing shadow, light leaking in, misplaced reflections.
+        pub darker: usize,
+        pub lighter: usize,
+        /// Pixels not finite.
+        pub non_finite: usize,
+    }
+
+    /// `image` against `reference` (same size), both linear RGB; `background` tells holes from
+    /// shading differences.
+    pub fn diff(image: &[Vec3], reference: &[Vec3], background: Vec3) -> Diff {
+        assert_eq!(image.len(), reference.len(), "images of different sizes");
+        let mut d = Diff::default();
+        for (&p, &q) in image.iter().zip(reference) {
+            if !p.is_finite() {
+                d.non_finite += 1;
+                d.max_error = f64::INFINITY;
+                continue;
+            }
+            d.max_error = d.max_error.max(f64::from((p - q).abs().max_element()));
+            if (0..3).any(|k| (srgb(p[k]) - srgb(q[k])).abs() > 1.0 / 255.0) {
+                d.differing += 1;
+                if (p == background) != (q == background) {
+                    d.geometry += 1;
+                } else if p.element_sum() < q.element_sum() {
+                    d.darker += 1;
+                } else {
+                    d.lighter += 1;
+                }
+            }
+        }
+        d
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -724,5 +883,68 @@ mod tests {
         for s in random_spheres(100, 1) {
             assert!(s.radius > 0.0 && s.center.cmpge(Vec3::ZERO).all());
         }
+    }
+
+    #[test]
+    fn every_extreme_case_carries_its_view_as_the_scene_camera() {
+        for case in extreme::cases(9, 50) {
+            let view = case.scene.camera.as_ref().expect(case.name);
+            assert_eq!(
+                shade::Camera::from_scene(view, 9, 9).unwrap(),
+                case.camera,
+                "{}",
+                case.name
+            );
+            let c64 = case.camera64();
+            assert_eq!((c64.width(), c64.height()), (9, 9));
+        }
+    }
+
+    #[test]
+    fn placements_map_points_and_lengths_and_keep_directions() {
+        let base = scaled::example();
+        let p = scaled::placements();
+        assert_eq!(p.len(), scaled::SCALES.len() + scaled::OFFSETS.len());
+        assert_eq!(p.iter().filter(|x| x.is_identity()).count(), 1);
+        let s = scaled::transform(&base, 1e3, scaled::DVec3::new(1.0, 2.0, 3.0));
+        let (c0, c) = (base.camera.unwrap(), s.camera.unwrap());
+        assert_eq!(c.from, c0.from * 1e3 + scaled::DVec3::new(1.0, 2.0, 3.0));
+        assert_eq!((c.up, c.fov_y_deg), (c0.up, c0.fov_y_deg));
+        assert_eq!(s.spheres[0].radius, base.spheres[0].radius * 1e3);
+        assert_eq!(s.meshes[0].normals, base.meshes[0].normals);
+        assert_eq!(
+            s.lights[1].position,
+            base.lights[1].position * 1e3 + scaled::DVec3::new(1.0, 2.0, 3.0)
+        );
+        assert_eq!(scaled::transform(&base, 1.0, scaled::DVec3::ZERO), base);
+        assert!((scaled::DIRECTION.length() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn diff_counts_srgb_steps_holes_and_shadows() {
+        let bg = Vec3::new(0.25, 0.35, 0.55);
+        let r = [
+            bg,
+            Vec3::splat(0.5),
+            Vec3::splat(0.5),
+            Vec3::splat(0.5),
+            Vec3::ZERO,
+        ];
+        let i = [
+            Vec3::splat(0.5),        // a surface where the background was
+            Vec3::splat(0.5 + 1e-4), // below 1/255 in sRGB
+            Vec3::splat(0.3),        // darker
+            Vec3::splat(0.7),        // lighter
+            Vec3::ZERO,
+        ];
+        let d = scaled::diff(&i, &r, bg);
+        assert_eq!(
+            (d.differing, d.geometry, d.darker, d.lighter, d.non_finite),
+            (3, 1, 1, 1, 0)
+        );
+        assert!((d.max_error - 0.25).abs() < 1e-6, "{}", d.max_error);
+        let nan = scaled::diff(&[Vec3::NAN], &[Vec3::ZERO], bg);
+        assert_eq!(nan.non_finite, 1);
+        assert_eq!(scaled::diff(&r, &r, bg), scaled::Diff::default());
     }
 }
