@@ -1,42 +1,51 @@
 //! `cargo xtask tradeoff [--quick]`: accuracy against speed, measured (issue 6).
 //!
-//! Sweeps the knobs one at a time from the default render (kd exact, depth 3) on the paper's
-//! three scenes (generated in memory by [`sahara::spd`], rendered small): the kd build (exact,
-//! binned:8, binned:32), the reflection depth 1..8, the kd depth limit, `C_T`, the BSP depth and
-//! leaf limits, and the accelerator (none, bsp, kd). For each setting: build time, render time
+//! Sweeps the knobs one at a time from the default render (f32, kd with the default hybrid
+//! build, depth 3) on the paper's three scenes (generated in memory by [`sahara::spd`],
+//! rendered small): the kd build (exact, binned:8, binned:32), the reflection depth 1..8, the kd
+//! depth limit, `C_T`, the BSP depth and leaf limits, the accelerator (none, bsp, kd) and the
+//! precision (f64 kd, bsp, and none where it is cheap). For each setting: build time, render time
 //! (median of `--repeats`), the tree's SAH cost (at `C_T` 15, `C_I` 20 for every tree, so that
 //! trees built with other constants compare), and the image error against a reference: RMSE
 //! and max error in linear RGB, the share of pixels whose sRGB values differ by more than
 //! 1/255, and mean FLIP.
 //!
 //! The reference the issue asks for is f64, exact build, brute-force-checked, 16 spp, depth 8.
-//! Until `--precision` and `--spp` land it is the best available: f32, kd exact, depth 8, 1 spp,
-//! checked against brute force (on every `--none-every`-th row for tree and balls, in full for
-//! ships); the report says so.
+//! Until `--spp` lands it is f64, kd exact, depth 8, 1 spp, checked against f64 brute force (on
+//! every `--none-every`-th row for tree and balls, in full for ships); the report says so.
 //!
 //! Checked before anything is reported: every setting of equal depth, precision and spp made
 //! the same image bit for bit (the tree's shape is a speed knob only), `none` on its rows
 //! included.
 //!
 //! Then the extremes report: every scene of [`sahara::fixtures::extreme`] x precision x
-//! accelerator -> max error against brute force, acne, leak and spill pixels.
+//! accelerator -> max error against the f64 brute-force image, acne, leak and spill pixels; and
+//! the scale/offset table: the example scene at every placement of [`sahara::fixtures::scaled`]
+//! x precision x accelerator -> max error and pixels differing by more than 1/255 (sRGB) from
+//! the f64 image of the unmoved scene.
+//!
+//! Each precision's builds and renders are in `tradeoff_precision.rs`, compiled once per
+//! precision (`tradeoff_single.rs`, `tradeoff_double.rs`).
 //!
 //! Output: Markdown on stdout and in `target/bench/tradeoff.md`, the records in
 //! `tradeoff.json`, and `tradeoff.png`, render time against RMSE with each scene's Pareto front
 //! (`tradeoff-quick.*` with `--quick`).
 
+#[path = "tradeoff_double.rs"]
+mod double;
 #[path = "tradeoff_metrics.rs"]
 mod metrics;
 #[path = "tradeoff_plot.rs"]
 mod plot;
+#[path = "tradeoff_single.rs"]
+mod single;
 
 use anyhow::{anyhow, bail, ensure, Context, Result};
-use rayon::prelude::*;
-use sahara::accel::{Accel, AccelKind, AccelParams, BspParams, KdBuild, KdParams, NoCount};
-use sahara::fixtures::extreme;
+use sahara::accel::{AccelKind, AccelParams, BspParams, KdBuild, KdParams};
+use sahara::fixtures::{extreme, scaled};
 use sahara::geometry::Vec3;
 use sahara::scene::Scene;
-use sahara::shade::{self, Camera, Control, Film, Settings, Tally, Whitted, World};
+use sahara::shade::{self, Settings};
 use sahara::spd;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -50,6 +59,8 @@ const QUICK_TREE: u32 = 8;
 const QUICK_BALLS: u32 = 4;
 /// The reference's reflection depth.
 const REFERENCE_DEPTH: u32 = 8;
+/// The reference's kd build.
+const REFERENCE_BUILD: KdBuild = KdBuild::Exact;
 /// The SAH constants every tree's cost is reported at (the kd defaults).
 const SAH_C_T: f64 = 15.0;
 const SAH_C_I: f64 = 20.0;
@@ -84,10 +95,9 @@ pub struct Args {
 /// Arithmetic of geometry, trees and intersection.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum Precision {
-    /// f32: today's crate-root API.
+    /// f32: `geometry::single`, `accel::single`, `shade::single` (the crate roots).
     Single,
-    /// f64: `geometry::double`, `accel::double`, `shade::double` (not on this branch yet).
-    #[allow(dead_code)] // constructed once the f64 API lands (see `render_setting`)
+    /// f64: `geometry::double`, `accel::double`, `shade::double`.
     Double,
 }
 
@@ -120,7 +130,6 @@ pub struct Setting {
     pub params: AccelParams,
     /// Mirror bounces.
     pub depth: u32,
-    /// Only `Single` until the f64 API lands.
     pub precision: Precision,
     /// Samples per pixel; only 1 until `Settings::spp` lands.
     pub spp: u32,
@@ -131,7 +140,7 @@ impl Setting {
     fn base() -> Setting {
         Setting {
             knob: "base",
-            label: "kd exact, depth 3 (the defaults)".to_string(),
+            label: "f32, kd, depth 3 (the defaults)".to_string(),
             accel: AccelKind::Kd,
             params: AccelParams::default(),
             depth: shade::DEFAULT_MAX_DEPTH,
@@ -145,8 +154,16 @@ impl Setting {
     fn reference() -> Setting {
         Setting {
             knob: "reference",
-            label: format!("kd exact, depth {REFERENCE_DEPTH}, f32, 1 spp"),
+            label: format!("f64, kd exact, depth {REFERENCE_DEPTH}, 1 spp (the reference)"),
+            params: AccelParams {
+                kd: KdParams {
+                    build: REFERENCE_BUILD,
+                    ..KdParams::default()
+                },
+                ..AccelParams::default()
+            },
             depth: REFERENCE_DEPTH,
+            precision: Precision::Double,
             ..Setting::base()
         }
     }
@@ -180,12 +197,16 @@ pub fn sweep(none_stride: u32) -> Vec<Setting> {
         ..Setting::base()
     };
     let mut s = vec![base.clone()];
-    for bins in [8, 32] {
+    for (label, build) in [
+        ("kd exact".to_string(), KdBuild::Exact),
+        ("kd binned:8".to_string(), KdBuild::binned(8)),
+        ("kd binned:32".to_string(), KdBuild::binned(32)),
+    ] {
         s.push(kd(
             "kd build",
-            format!("kd binned:{bins}"),
+            label,
             KdParams {
-                build: KdBuild::binned(bins),
+                build,
                 ..KdParams::default()
             },
         ));
@@ -194,7 +215,7 @@ pub fn sweep(none_stride: u32) -> Vec<Setting> {
         if depth != base.depth {
             s.push(Setting {
                 knob: "depth",
-                label: format!("kd exact, depth {depth}"),
+                label: format!("kd, depth {depth}"),
                 depth,
                 ..Setting::base()
             });
@@ -256,32 +277,53 @@ pub fn sweep(none_stride: u32) -> Vec<Setting> {
         },
         ..Setting::base()
     });
-    // precision and spp: wired when `--precision f32|f64` (`shade::double::*`) and
-    // `Settings::spp` land: add `Precision::Double` and spp 4 / 16 variants of the base here.
+    // Precision: the base in f64, with bsp, with brute force where it is cheap (traced in
+    // full; on the big scenes f64 brute force runs on the sampled rows only, as the check of the
+    // reference), and the reference itself for its time.
+    let f64_of = |label: &str, accel| Setting {
+        knob: "precision",
+        label: label.to_string(),
+        accel,
+        precision: Precision::Double,
+        ..Setting::base()
+    };
+    s.push(f64_of("f64, kd, depth 3", AccelKind::Kd));
+    s.push(f64_of("f64, bsp, depth 3", AccelKind::Bsp));
+    if none_stride <= 1 {
+        s.push(f64_of("f64, none, depth 3", AccelKind::None));
+    }
+    s.push(Setting {
+        knob: "precision",
+        ..Setting::reference()
+    });
+    // spp: wired when `Settings::spp` lands: add spp 4 / 16 variants of the base here.
     s
 }
 
-/// A scene ready to render.
+/// A scene ready to render in both precisions.
 pub struct SceneCase {
     pub name: String,
-    /// Kept for the f64 world (`shade::double::World::new`), built when that lands.
-    #[allow(dead_code)]
-    pub scene: Scene,
-    pub world: World,
-    pub camera: Camera,
+    pub single: single::Prepared,
+    pub double: double::Prepared,
 }
 
 impl SceneCase {
     fn new(name: String, scene: Scene, size: u32) -> Result<SceneCase> {
-        let world = World::new(&scene).map_err(|e| anyhow!("{name}: {e}"))?;
-        let camera = Camera::for_scene(scene.camera.as_ref(), &world.bounding_box(), size, size)
-            .map_err(|e| anyhow!("{name}: {e}"))?;
+        let single = single::Prepared::new(&name, &scene, size, size)?;
+        let double = double::Prepared::new(&name, &scene, size, size)?;
         Ok(SceneCase {
             name,
-            scene,
-            world,
-            camera,
+            single,
+            double,
         })
+    }
+
+    fn width(&self) -> u32 {
+        self.single.camera.width()
+    }
+
+    fn height(&self) -> u32 {
+        self.single.camera.height()
     }
 }
 
@@ -314,16 +356,10 @@ fn rows_of(coverage: Coverage, height: u32) -> Vec<u32> {
     }
 }
 
-/// Builds and renders one setting; the one function that knows the precisions.
+/// Builds and renders one setting in its precision (`tradeoff_precision.rs`).
 pub fn render_setting(case: &SceneCase, s: &Setting, repeats: u32) -> Result<Measured> {
-    // precision and spp: wired when `shade::double::{World, Camera, render}` and
-    // `Settings::spp` land. The f64 branch builds `shade::double::World::new(&case.scene)`, its
-    // camera and `accel::double::Accel::build_with` and renders with `shade::double::render`;
-    // spp goes into `Settings { spp, .. }` below. Until then only f32 and 1 spp exist.
-    match s.precision {
-        Precision::Single => {}
-        Precision::Double => bail!("--precision f64 is not on this branch yet"),
-    }
+    // spp: wired when `Settings::spp` lands (into `Settings { spp, .. }` below); until then
+    // only 1 sample per pixel exists.
     ensure!(
         s.spp == 1,
         "{} spp: samples per pixel are not on this branch yet",
@@ -333,71 +369,15 @@ pub fn render_setting(case: &SceneCase, s: &Setting, repeats: u32) -> Result<Mea
         max_depth: s.depth,
         ..Settings::default()
     };
-    let t = Instant::now();
-    let accel = Accel::build_with(s.accel, &case.world, &s.params);
-    let build_s = t.elapsed().as_secs_f64();
-    let (sah_cost, nodes) = accel.tree().map_or((0.0, 0), |tree| {
-        (
-            metrics::sah_cost(tree, SAH_C_T, SAH_C_I),
-            tree.nodes().len(),
-        )
-    });
-    let height = case.camera.height();
-    let rows = rows_of(s.coverage, height);
-    let mut times = Vec::new();
-    let mut pixels = Vec::new();
-    for _ in 0..repeats {
-        let t = Instant::now();
-        pixels = match s.coverage {
-            Coverage::Full => shade::render(
-                &case.world,
-                &accel,
-                &case.camera,
-                &settings,
-                Control::default(),
-            )
-            .map_err(|e| anyhow!("{}: {e}", case.name))?
-            .film
-            .pixels()
-            .to_vec(),
-            Coverage::Rows { .. } => {
-                trace_rows(&case.world, &accel, &case.camera, &settings, &rows)
-            }
-        };
-        times.push(t.elapsed().as_secs_f64() * f64::from(height) / rows.len() as f64);
+    let sah = (SAH_C_T, SAH_C_I);
+    match s.precision {
+        Precision::Single => {
+            single::render_setting(&case.single, &case.name, s, &settings, repeats, sah)
+        }
+        Precision::Double => {
+            double::render_setting(&case.double, &case.name, s, &settings, repeats, sah)
+        }
     }
-    times.sort_by(f64::total_cmp);
-    Ok(Measured {
-        build_s,
-        render_s: times[times.len() / 2],
-        sah_cost,
-        nodes,
-        rows,
-        pixels,
-    })
-}
-
-/// The pixels of `rows` traced with the integrator `shade::render` uses.
-fn trace_rows(
-    world: &World,
-    accel: &Accel,
-    camera: &Camera,
-    settings: &Settings,
-    rows: &[u32],
-) -> Vec<Vec3> {
-    let tracer = Whitted::new(world, accel, settings);
-    let w = camera.width();
-    let per_row: Vec<Vec<Vec3>> = rows
-        .par_iter()
-        .flat_map_iter(|&y| (0..w).step_by(16).map(move |x0| (y, x0)))
-        .map(|(y, x0)| {
-            let mut tally = Tally::<NoCount>::default();
-            (x0..(x0 + 16).min(w))
-                .map(|x| tracer.trace(&camera.ray(x, y), &mut tally))
-                .collect()
-        })
-        .collect();
-    per_row.into_iter().flatten().collect()
 }
 
 /// The rows `rows` of a full image.
@@ -439,7 +419,7 @@ pub struct ExtremeRecord {
     pub scene: String,
     pub precision: String,
     pub accel: String,
-    /// Against the brute-force image of the same precision (f64 once it lands).
+    /// Against the f64 brute-force image.
     pub max_error: f64,
     pub acne: usize,
     pub leaks: usize,
@@ -448,6 +428,28 @@ pub struct ExtremeRecord {
     pub lit_checked: usize,
     pub hit_checked: usize,
     pub background_checked: usize,
+}
+
+/// One line of the scale/offset table.
+#[derive(Clone, Debug, Serialize)]
+pub struct ScaleRecord {
+    /// The placement ("scale 1e-6", "offset 1e4", ...).
+    pub scene: String,
+    pub scale: f64,
+    pub offset: f64,
+    pub precision: String,
+    pub accel: String,
+    /// Against the f64 brute-force image of the unmoved scene.
+    pub max_error: f64,
+    /// Pixels differing by more than 1/255 after sRGB encoding, and of those holes (background
+    /// against a surface), darker and lighter ones.
+    pub differing: usize,
+    pub holes: usize,
+    pub darker: usize,
+    pub lighter: usize,
+    pub non_finite: usize,
+    /// Bit for bit the image of brute force in the same precision.
+    pub same_as_none: bool,
 }
 
 #[derive(Debug, Serialize)]
@@ -462,6 +464,7 @@ pub struct Report {
     pub notes: Vec<String>,
     pub records: Vec<Record>,
     pub extremes: Vec<ExtremeRecord>,
+    pub scales: Vec<ScaleRecord>,
     pub seconds: f64,
 }
 
@@ -542,8 +545,8 @@ fn measure(args: &Args) -> Result<Report> {
         let case = SceneCase::new(name.clone(), scene, size)?;
         eprintln!(
             "{name}: {} triangles, {} spheres, {size}x{size}",
-            case.world.triangle_count(),
-            case.world.sphere_count()
+            case.single.world.triangle_count(),
+            case.single.world.sphere_count()
         );
         let (recs, note) = measure_scene(&case, &sweep(stride), stride, repeats)?;
         records.extend(recs);
@@ -554,14 +557,31 @@ fn measure(args: &Args) -> Result<Report> {
     let extremes = measure_extremes(extreme_size, mesh)?;
     notes.push(format!(
         "Extremes: the scenes of `sahara::fixtures::extreme` at {extreme_size}x{extreme_size}, \
-         meshes of about {mesh} triangles, depth 3. Max error against the brute-force image of \
-         the same precision. Acne: pixels that see a surface facing the light with no occluder \
-         by construction (f64 analytic geometry) that got no direct light; leaks: pixels whose \
-         ray meets a surface by construction that show the background; spills: the reverse."
+         meshes of about {mesh} triangles, depth 3, each through the same view in f32 and f64. \
+         Max error against the f64 brute-force image. Acne: pixels that see a surface facing \
+         the light with no occluder by construction (f64 analytic geometry) that got no direct \
+         light; leaks: pixels whose ray meets a surface by construction that show the \
+         background; spills: the reverse."
+    ));
+    let t = Instant::now();
+    let scales = measure_scales()?;
+    notes.push(format!(
+        "Scale and offset: `assets/example.nff` with every point mapped to `p * scale + \
+         offset` in f64 (offsets along ({}, {}, {}), at scale 1), at {}x{}, depth 3 \
+         ({:.1} s). Errors against the f64 brute-force image of the unmoved scene (scale 1, \
+         offset 0). Differing: pixels one of whose sRGB channels differs by more than 1/255; \
+         of those, holes: background on one side and a surface on the other; darker: surplus \
+         shadow (acne); lighter: missing shadow or a misplaced reflection or highlight.",
+        scaled::DIRECTION.x,
+        scaled::DIRECTION.y,
+        scaled::DIRECTION.z,
+        scaled::WIDTH,
+        scaled::HEIGHT,
+        t.elapsed().as_secs_f64()
     ));
     notes.push(
-        "precision and spp: only f32 and 1 sample per pixel exist on this branch; the f64 rows \
-         and the spp sweep are added when `--precision` and `--spp` land."
+        "spp: only 1 sample per pixel exists on this branch; the spp sweep (and the reference's \
+         16 spp) are added when `Settings::spp` lands."
             .to_string(),
     );
     Ok(Report {
@@ -571,15 +591,15 @@ fn measure(args: &Args) -> Result<Report> {
         repeats,
         threads: rayon::current_num_threads(),
         reference: format!(
-            "f32, kd exact, depth {REFERENCE_DEPTH}, 1 spp, checked against brute force (the \
-             issue's reference is f64 and 16 spp: not available until --precision and --spp \
-             land)"
+            "f64, kd exact, depth {REFERENCE_DEPTH}, 1 spp, checked against f64 brute force \
+             (the issue's reference has 16 spp: not available until `Settings::spp` lands)"
         ),
         flip: "mean FLIP (LDR, 67 pixels per degree) of the 8-bit sRGB images, nv-flip 0.1.2"
             .to_string(),
         notes,
         records,
         extremes,
+        scales,
         seconds: start.elapsed().as_secs_f64(),
     })
 }
@@ -592,7 +612,7 @@ fn measure_scene(
     none_stride: u32,
     repeats: u32,
 ) -> Result<(Vec<Record>, String)> {
-    let (w, h) = (case.camera.width(), case.camera.height());
+    let (w, h) = (case.width(), case.height());
     let reference = render_setting(case, &Setting::reference(), 1)?;
     // Brute force at the reference's settings, on the same rows as the sweep's `none`.
     let brute = Setting {
@@ -690,30 +710,38 @@ fn measure_scene(
 
 /// The extremes report: every extreme scene x precision x accelerator.
 fn measure_extremes(size: u32, mesh_triangles: u32) -> Result<Vec<ExtremeRecord>> {
+    const KINDS: [AccelKind; 3] = [AccelKind::None, AccelKind::Bsp, AccelKind::Kd];
     let mut out = Vec::new();
     for case in extreme::cases(size, mesh_triangles) {
-        // precision: wired when shade::double lands (render the case in f64 too; its brute
-        // force image becomes the reference of both).
-        let world = World::new(&case.scene).map_err(|e| anyhow!("{}: {e}", case.name))?;
-        let mut brute: Option<Film> = None;
-        for kind in [AccelKind::None, AccelKind::Bsp, AccelKind::Kd] {
-            let accel = Accel::build(kind, &world);
-            let film = shade::render(
-                &world,
-                &accel,
-                &case.camera,
-                &Settings::default(),
-                Control::default(),
-            )
-            .map_err(|e| anyhow!("{}: {e}", case.name))?
-            .film;
-            let check = case.check(film.pixels());
-            let reference = brute.get_or_insert_with(|| film.clone());
+        let err = |e: anyhow::Error| anyhow!("{}: {e}", case.name);
+        let w32 = shade::World::new(&case.scene).map_err(|e| anyhow!("{}: {e}", case.name))?;
+        let w64 =
+            shade::double::World::new(&case.scene).map_err(|e| anyhow!("{}: {e}", case.name))?;
+        let camera64 = case.camera64();
+        let mut films = Vec::new();
+        for kind in KINDS {
+            films.push((
+                Precision::Single,
+                kind,
+                single::image(&w32, &case.camera, kind).map_err(err)?,
+            ));
+        }
+        for kind in KINDS {
+            films.push((
+                Precision::Double,
+                kind,
+                double::image(&w64, &camera64, kind).map_err(err)?,
+            ));
+        }
+        // The f64 brute-force image: the reference of both precisions.
+        let reference = films[KINDS.len()].2.clone();
+        for (precision, kind, film) in films {
+            let check = case.check(&film);
             out.push(ExtremeRecord {
                 scene: case.name.to_string(),
-                precision: Precision::Single.name().to_string(),
+                precision: precision.name().to_string(),
                 accel: kind.name().to_string(),
-                max_error: metrics::max_error(film.pixels(), reference.pixels()),
+                max_error: metrics::max_error(&film, &reference),
                 acne: check.acne,
                 leaks: check.leaks,
                 spills: check.spills,
@@ -722,6 +750,52 @@ fn measure_extremes(size: u32, mesh_triangles: u32) -> Result<Vec<ExtremeRecord>
                 hit_checked: check.hit,
                 background_checked: check.background,
             });
+        }
+    }
+    Ok(out)
+}
+
+/// The scale/offset table: the example scene at every placement x precision x accelerator,
+/// against the f64 brute-force image of the unmoved scene.
+fn measure_scales() -> Result<Vec<ScaleRecord>> {
+    const KINDS: [AccelKind; 3] = [AccelKind::None, AccelKind::Bsp, AccelKind::Kd];
+    let (w, h) = (scaled::WIDTH, scaled::HEIGHT);
+    let base = scaled::example();
+    let reference = {
+        let p = double::Prepared::new("example", &base, w, h)?;
+        double::image(&p.world, &p.camera, AccelKind::None)?
+    };
+    let mut out = Vec::new();
+    for placement in scaled::placements() {
+        let scene = scaled::scene(&placement);
+        let name = &placement.name;
+        let single = single::Prepared::new(name, &scene, w, h)?;
+        let double = double::Prepared::new(name, &scene, w, h)?;
+        for precision in [Precision::Single, Precision::Double] {
+            let mut none: Option<Vec<Vec3>> = None;
+            for kind in KINDS {
+                let image = match precision {
+                    Precision::Single => single::image(&single.world, &single.camera, kind),
+                    Precision::Double => double::image(&double.world, &double.camera, kind),
+                }
+                .map_err(|e| anyhow!("{name}: {e}"))?;
+                let d = scaled::diff(&image, &reference, base.background);
+                let none = none.get_or_insert_with(|| image.clone());
+                out.push(ScaleRecord {
+                    scene: name.clone(),
+                    scale: placement.scale,
+                    offset: placement.offset,
+                    precision: precision.name().to_string(),
+                    accel: kind.name().to_string(),
+                    max_error: d.max_error,
+                    differing: d.differing,
+                    holes: d.geometry,
+                    darker: d.darker,
+                    lighter: d.lighter,
+                    non_finite: d.non_finite,
+                    same_as_none: *none == image,
+                });
+            }
         }
     }
     Ok(out)
@@ -786,6 +860,26 @@ fn markdown(r: &Report) -> String {
             x.background_checked
         ));
     }
+    s.push_str(
+        "\n## Scale and offset\n\n| scene | precision | accel | max error | differing pixels | \
+         holes | darker | lighter | NaN/Inf | = none |\n\
+         |---|---|---|---:|---:|---:|---:|---:|---:|:-:|\n",
+    );
+    for x in &r.scales {
+        s.push_str(&format!(
+            "| {} | {} | {} | {:.3e} | {} | {} | {} | {} | {} | {} |\n",
+            x.scene,
+            x.precision,
+            x.accel,
+            x.max_error,
+            x.differing,
+            x.holes,
+            x.darker,
+            x.lighter,
+            x.non_finite,
+            if x.same_as_none { "yes" } else { "NO" }
+        ));
+    }
     s.push('\n');
     for n in &r.notes {
         s.push_str(&format!("- {n}\n"));
@@ -798,40 +892,64 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_sweep_varies_one_knob_at_a_time_and_knows_only_f32_and_1_spp() {
+    fn the_sweep_varies_one_knob_at_a_time_and_knows_only_1_spp() {
         let s = sweep(8);
         assert_eq!(s[0], Setting::base());
-        assert!(s
-            .iter()
-            .all(|x| x.precision == Precision::Single && x.spp == 1));
-        // Every setting but the depth sweep renders at the default depth.
+        assert!(s.iter().all(|x| x.spp == 1));
+        // Every setting but the depth sweep and the reference renders at the default depth;
+        // only the precision knob renders in f64.
         for x in &s {
-            assert_eq!(x.depth != 3, x.knob == "depth", "{}", x.label);
+            let reference = x.label == Setting::reference().label;
+            assert_eq!(x.depth != 3, x.knob == "depth" || reference, "{}", x.label);
+            assert_eq!(
+                x.precision == Precision::Double,
+                x.knob == "precision",
+                "{}",
+                x.label
+            );
         }
         assert!(s.iter().any(|x| x.depth == REFERENCE_DEPTH));
+        // Brute force: f32 on sampled rows; f64 only where it is traced in full.
         let none: Vec<_> = s.iter().filter(|x| x.accel == AccelKind::None).collect();
         assert_eq!(none.len(), 1);
         assert_eq!(none[0].coverage, Coverage::Rows { stride: 8 });
-        assert_eq!(sweep(1).last().unwrap().coverage, Coverage::Full);
+        let full = sweep(1);
+        let none: Vec<_> = full.iter().filter(|x| x.accel == AccelKind::None).collect();
+        assert_eq!(none.len(), 2);
+        assert!(none.iter().all(|x| x.coverage == Coverage::Full));
+        assert!(none.iter().any(|x| x.precision == Precision::Double));
         let labels: Vec<&str> = s.iter().map(|x| x.label.as_str()).collect();
         for l in [
+            "kd exact",
             "kd binned:8",
             "kd binned:32",
             "bsp (defaults)",
             "kd C_T 60, C_I 20",
+            "f64, kd, depth 3",
+            "f64, bsp, depth 3",
         ] {
             assert!(labels.contains(&l), "{l}");
         }
+        let r = Setting::reference();
+        assert_eq!(
+            (r.precision, r.accel, r.params.kd.build, r.depth),
+            (Precision::Double, AccelKind::Kd, KdBuild::Exact, 8)
+        );
     }
 
     #[test]
-    fn unavailable_precision_and_spp_are_refused_not_faked() {
+    fn f64_renders_and_unavailable_spp_is_refused_not_faked() {
         let case = SceneCase::new("ships".into(), spd::ships(), 8).unwrap();
+        let f32_image = render_setting(&case, &Setting::base(), 1).unwrap();
         let f64_setting = Setting {
             precision: Precision::Double,
             ..Setting::base()
         };
-        assert!(render_setting(&case, &f64_setting, 1).is_err());
+        let f64_image = render_setting(&case, &f64_setting, 1).unwrap();
+        assert_eq!(f64_image.pixels.len(), 64);
+        // The same picture, not the same bits.
+        assert!(metrics::rmse(&f32_image.pixels, &f64_image.pixels) < 0.05);
+        assert!(f64_image.sah_cost > 0.0 && f64_image.nodes > 0);
         let spp = Setting {
             spp: 16,
             ..Setting::base()
@@ -857,20 +975,25 @@ mod tests {
         assert_eq!(records.len(), sweep(4).len());
         for r in &records {
             assert!(r.rmse.is_finite() && r.max_error.is_finite());
-            if r.depth == REFERENCE_DEPTH {
+            if r.depth == REFERENCE_DEPTH && r.precision == "f64" {
                 assert_eq!((r.rmse, r.max_error, r.srgb_diff_share), (0.0, 0.0, 0.0));
             }
             assert_eq!(r.flip.is_some(), r.accel != "none", "{}", r.setting);
         }
-        // All settings of depth 3 made one image: the same errors.
-        let base = &records[0];
-        for r in records.iter().filter(|r| r.depth == 3 && r.accel != "none") {
-            assert_eq!(
-                (r.rmse, r.max_error),
-                (base.rmse, base.max_error),
-                "{}",
-                r.setting
-            );
+        // All settings of depth 3 and one precision made one image: the same errors.
+        for precision in ["f32", "f64"] {
+            let mut same = records
+                .iter()
+                .filter(|r| r.depth == 3 && r.accel != "none" && r.precision == precision);
+            let base = same.next().unwrap();
+            for r in same {
+                assert_eq!(
+                    (r.rmse, r.max_error),
+                    (base.rmse, base.max_error),
+                    "{}",
+                    r.setting
+                );
+            }
         }
         assert!(records.iter().any(|r| r.pareto));
         let report = Report {
@@ -884,14 +1007,28 @@ mod tests {
             notes: vec![note],
             records,
             extremes: measure_extremes(9, 50).unwrap(),
+            scales: measure_scales().unwrap(),
             seconds: 0.0,
         };
         let md = markdown(&report);
         assert!(md.contains("| tree(2) | base |"), "{md}");
         assert!(md.contains("| one sphere | f32 | kd |"), "{md}");
-        assert_eq!(report.extremes.len(), 3 * extreme::cases(9, 50).len());
-        for e in report.extremes.iter().filter(|e| e.accel == "none") {
-            assert_eq!(e.max_error, 0.0);
+        assert!(md.contains("| one sphere | f64 | kd |"), "{md}");
+        assert!(md.contains("| offset 1e7 | f32 | kd |"), "{md}");
+        assert_eq!(report.extremes.len(), 6 * extreme::cases(9, 50).len());
+        for e in report.extremes.iter().filter(|e| e.precision == "f64") {
+            assert_eq!(e.non_finite, 0, "{}", e.scene);
+            if e.accel == "none" {
+                assert_eq!(e.max_error, 0.0);
+            }
         }
+        assert_eq!(report.scales.len(), 2 * 3 * scaled::placements().len());
+        // The unmoved scene in f64 is the reference itself.
+        let identity = report
+            .scales
+            .iter()
+            .find(|x| x.scene == "scale 1e0" && x.precision == "f64" && x.accel == "none")
+            .unwrap();
+        assert_eq!((identity.max_error, identity.differing), (0.0, 0));
     }
 }

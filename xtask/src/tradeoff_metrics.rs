@@ -4,10 +4,9 @@
 //! channel of every pixel in linear RGB; the sRGB share counts pixels one of whose channels
 //! differs by more than `1/255` once both are clamped to `[0, 1]` and sRGB-encoded (continuous
 //! values, before rounding to 8 bits); FLIP (NVIDIA's perceptual metric, LDR variant, through
-//! the `nv-flip` crate) compares the 8-bit sRGB images.
+//! the `nv-flip` crate) compares the 8-bit sRGB images. (The trees' SAH cost is per precision,
+//! in `tradeoff_precision.rs`; its test is here.)
 
-use sahara::accel::Tree;
-use sahara::geometry::Aabb;
 use sahara::geometry::Vec3;
 
 /// The sRGB transfer function (IEC 61966-2-1) of a linear value clamped to `[0, 1]`, in f64.
@@ -93,43 +92,10 @@ pub fn pareto_front(points: &[(f64, f64)]) -> Vec<bool> {
         .collect()
 }
 
-/// The SAH cost of `tree` with the constants `c_t` and `c_i`:
-/// `sum_inner C_T S(n)/S(root) + sum_leaf C_I N S(n)/S(root)` (what [`Tree::stats`] reports
-/// with the constants the tree was built with), so that trees built with other constants can
-/// be compared on one scale.
-pub fn sah_cost(tree: &Tree, c_t: f64, c_i: f64) -> f64 {
-    let nodes = tree.nodes();
-    if nodes.is_empty() {
-        return 0.0;
-    }
-    let root = f64::from(tree.bounds().surface_area());
-    let mut cost = 0.0;
-    let mut stack: Vec<(u32, Aabb)> = vec![(0, tree.bounds())];
-    while let Some((i, cell)) = stack.pop() {
-        let node = nodes[i as usize];
-        let area = if root > 0.0 {
-            f64::from(cell.surface_area()) / root
-        } else {
-            1.0
-        };
-        if node.is_leaf() {
-            cost += c_i * node.leaf_range().len() as f64 * area;
-        } else {
-            cost += c_t * area;
-            let (k, split) = (node.axis(), node.split());
-            let (mut left, mut right) = (cell, cell);
-            left.max[k] = split;
-            right.min[k] = split;
-            stack.push((node.right_child(), right));
-            stack.push((i + 1, left));
-        }
-    }
-    cost
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::tradeoff::single::sah_cost;
     use sahara::accel::{Accel, AccelKind, AccelParams, KdParams};
 
     #[test]

@@ -1,0 +1,9 @@
+//! `cargo xtask tradeoff` in single precision (f32): the crate roots' API.
+
+use sahara::accel::single as acc;
+use sahara::shade::single as sh;
+
+#[path = "tradeoff_precision.rs"]
+mod precision;
+
+pub use precision::*;
