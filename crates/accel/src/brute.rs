@@ -47,7 +47,18 @@ impl BruteForce {
         t_max: Real,
         c: &mut C,
     ) -> bool {
-        (0..self.len).any(|i| {
+        self.occluder(prims, ray, t_max, c).is_some()
+    }
+
+    /// The lowest-index primitive hit with `0 < t <= t_max`, if any.
+    pub fn occluder<S: PrimitiveSet + ?Sized, C: Counter>(
+        &self,
+        prims: &S,
+        ray: &Ray,
+        t_max: Real,
+        c: &mut C,
+    ) -> Option<u32> {
+        (0..self.len).find(|&i| {
             c.intersection_test();
             prims.intersect(i, ray, t_max).is_some()
         })

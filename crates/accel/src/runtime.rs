@@ -100,10 +100,23 @@ impl Accel {
         t_max: Real,
         c: &mut C,
     ) -> bool {
+        self.occluder_counted(prims, ray, t_max, c).is_some()
+    }
+
+    /// A primitive hit with `0 < t <= t_max` (the first found; which one depends on the
+    /// accelerator), or `None`: the occluder of a shadow ray, for a last-occluder cache.
+    #[inline]
+    pub fn occluder_counted<S: PrimitiveSet + ?Sized, C: Counter>(
+        &self,
+        prims: &S,
+        ray: &Ray,
+        t_max: Real,
+        c: &mut C,
+    ) -> Option<u32> {
         match self {
-            Accel::None(b) => b.occluded(prims, ray, t_max, c),
-            Accel::Bsp(t) => t.tree().occluded(prims, ray, t_max, c),
-            Accel::Kd(t) => t.tree().occluded(prims, ray, t_max, c),
+            Accel::None(b) => b.occluder(prims, ray, t_max, c),
+            Accel::Bsp(t) => t.tree().occluder(prims, ray, t_max, c),
+            Accel::Kd(t) => t.tree().occluder(prims, ray, t_max, c),
         }
     }
 }

@@ -30,11 +30,12 @@ use std::cell::RefCell;
 /// 2^-49 in f64).
 const REL_TOL: Real = 8.0 * Real::EPSILON;
 
-/// A point of the ray: its distance and position.
+/// A point of the ray: its distance and position (an array, so that the split axis indexes it
+/// directly).
 #[derive(Clone, Copy, Debug)]
 struct RayPoint {
     t: Real,
-    p: Vec3,
+    p: [Real; 3],
 }
 
 /// A deferred cell: the node and the ray's entry and exit points of it.
@@ -49,11 +50,11 @@ const EMPTY_FRAME: Frame = Frame {
     node: 0,
     entry: RayPoint {
         t: 0.0,
-        p: Vec3::ZERO,
+        p: [0.0; 3],
     },
     exit: RayPoint {
         t: 0.0,
-        p: Vec3::ZERO,
+        p: [0.0; 3],
     },
 };
 
@@ -63,6 +64,11 @@ const STACK_SIZE: usize = MAX_TREE_DEPTH as usize + 2;
 /// Per-ray constants of the traversal.
 struct RayFrame<'a> {
     ray: &'a Ray,
+    /// The ray's origin, direction and inverse direction as arrays (indexed by the split axis
+    /// without the branches of a `Vec3` index).
+    origin: [Real; 3],
+    dir: [Real; 3],
+    inv_dir: [Real; 3],
     /// Absolute coordinate tolerance.
     tau: Real,
     /// `tau` in units of `t` along the ray's dominant axis.
@@ -73,14 +79,23 @@ impl<'a> RayFrame<'a> {
     fn new(tree: &Tree, ray: &'a Ray) -> Self {
         let tau = REL_TOL * (ray.origin.abs().max_element() + tree.scale);
         let tau_t = tau / ray.dir.abs().max_element();
-        RayFrame { ray, tau, tau_t }
+        RayFrame {
+            ray,
+            origin: ray.origin.to_array(),
+            dir: ray.dir.to_array(),
+            inv_dir: ray.inv_dir.to_array(),
+            tau,
+            tau_t,
+        }
     }
 
+    /// The point at `t`: `ray.at(t)`, component for component the same arithmetic.
     #[inline(always)]
     fn point(&self, t: Real) -> RayPoint {
+        let (o, d) = (&self.origin, &self.dir);
         RayPoint {
             t,
-            p: self.ray.at(t),
+            p: [o[0] + d[0] * t, o[1] + d[1] * t, o[2] + d[2] * t],
         }
     }
 
@@ -96,7 +111,7 @@ impl<'a> RayFrame<'a> {
         let entry = if t0 == 0.0 {
             RayPoint {
                 t: 0.0,
-                p: self.ray.origin,
+                p: self.origin,
             }
         } else {
             self.point(t0)
@@ -117,8 +132,12 @@ impl<'a> RayFrame<'a> {
     fn classify(&self, axis: usize, split: Real, entry: &RayPoint, exit: &RayPoint) -> Step {
         let (a, b) = (entry.p[axis], exit.p[axis]);
         let tau = self.tau;
-        let left = a.min(b) <= split + tau;
-        let right = a.max(b) >= split - tau;
+        // `min(a, b) <= hi` and `max(a, b) >= lo` without the NaN handling of `min`/`max`
+        // (the same answer: a NaN operand is ignored either way).
+        let (hi, lo) = (split + tau, split - tau);
+        // (`|`, not `||`: two branch-free comparisons beat a short-circuit branch.)
+        let left = (a <= hi) | (b <= hi);
+        let right = (a >= lo) | (b >= lo);
         match (left, right) {
             (true, false) => Step::Only(Side::Left),
             (false, true) => Step::Only(Side::Right),
@@ -129,8 +148,8 @@ impl<'a> RayFrame<'a> {
                     Step::Both
                 } else {
                     let near = if a < b { Side::Left } else { Side::Right };
-                    let inv = self.ray.inv_dir[axis];
-                    let t = (split - self.ray.origin[axis]) * inv;
+                    let inv = self.inv_dir[axis];
+                    let t = (split - self.origin[axis]) * inv;
                     let err = REL_TOL * t.abs() + self.tau * inv.abs();
                     Step::Cross {
                         near,
@@ -175,7 +194,8 @@ trait LeafVisitor {
 }
 
 struct Nearest {
-    t_max: Real,
+    /// `t_max` until a hit is found, then the best hit's `t`.
+    t_limit: Real,
     best: Option<Hit>,
 }
 
@@ -190,9 +210,9 @@ impl LeafVisitor for Nearest {
     ) -> bool {
         for &i in indices {
             c.intersection_test();
-            let t_limit = self.best.map_or(self.t_max, |b| b.t);
-            if let Some(h) = prims.intersect(i, ray, t_limit) {
+            if let Some(h) = prims.intersect(i, ray, self.t_limit) {
                 if self.best.is_none_or(|b| h.is_before(&b)) {
+                    self.t_limit = h.t;
                     self.best = Some(h);
                 }
             }
@@ -211,7 +231,8 @@ impl LeafVisitor for Nearest {
 
 struct AnyHit {
     t_max: Real,
-    hit: bool,
+    /// The first primitive found that is hit.
+    hit: Option<u32>,
 }
 
 impl LeafVisitor for AnyHit {
@@ -223,11 +244,11 @@ impl LeafVisitor for AnyHit {
         indices: &[u32],
         c: &mut C,
     ) -> bool {
-        self.hit = indices.iter().any(|&i| {
+        self.hit = indices.iter().copied().find(|&i| {
             c.intersection_test();
             prims.intersect(i, ray, self.t_max).is_some()
         });
-        self.hit
+        self.hit.is_some()
     }
 
     #[inline(always)]
@@ -362,7 +383,10 @@ impl Tree {
         t_max: Real,
         c: &mut C,
     ) -> Option<Hit> {
-        let mut v = Nearest { t_max, best: None };
+        let mut v = Nearest {
+            t_limit: t_max,
+            best: None,
+        };
         walk(self, prims, ray, t_max, &mut v, c);
         v.best
     }
@@ -375,7 +399,19 @@ impl Tree {
         t_max: Real,
         c: &mut C,
     ) -> bool {
-        let mut v = AnyHit { t_max, hit: false };
+        self.occluder(prims, ray, t_max, c).is_some()
+    }
+
+    /// A primitive hit with `0 < t <= t_max` (the first one found, not necessarily the
+    /// nearest), or `None` when there is none: [`Tree::occluded`] naming its occluder.
+    pub fn occluder<S: PrimitiveSet + ?Sized, C: Counter>(
+        &self,
+        prims: &S,
+        ray: &Ray,
+        t_max: Real,
+        c: &mut C,
+    ) -> Option<u32> {
+        let mut v = AnyHit { t_max, hit: None };
         walk(self, prims, ray, t_max, &mut v, c);
         v.hit
     }

@@ -26,16 +26,23 @@ impl Sphere {
     pub fn intersect_precise(&self, ray: &Ray, t_max: Real) -> Option<PrimHit> {
         let f = ray.origin - self.center;
         let d = ray.dir;
-        let a = d.dot(d);
         let b = -f.dot(d); // The ray's closest approach is at t = b / a.
         let r2 = self.radius * self.radius;
+        let c = f.dot(f) - r2;
+        // The common miss first, before any division or root: an origin outside the sphere
+        // (c > 0) whose closest approach is not ahead (b <= 0). Exactly the rays the full test
+        // rejects there: for b < 0 both roots c/q and q/a are negative (q <= b < 0), and for
+        // b == 0 the closest point is the origin, so the discriminant below is exactly -c < 0.
+        if c > 0.0 && b <= 0.0 {
+            return None;
+        }
+        let a = d.dot(d);
         let l = f + d * (b / a);
         let disc = r2 - l.dot(l);
         if !(disc >= 0.0) {
             return None;
         }
         let q = b + (a * disc).sqrt().copysign(b);
-        let c = f.dot(f) - r2;
         let (t0, t1) = if q == 0.0 {
             // b == 0 and a tangent ray: the single root is at the closest approach.
             (b / a, b / a)

@@ -1,15 +1,56 @@
 //! The Whitted integrator: hard shadows from point lights, Lambert plus Phong, mirror
 //! reflection, following the peers' shading (`embree_whitted.c`, `nff2pov.py`) term for term.
 
-use super::acc::{Accel, Counter};
+use super::acc::{Accel, Counter, PrimitiveSet};
 use super::geo::{offset_ray_origin, Ray, Real, Vec3};
 use super::World;
 use crate::stats::Tally;
 use crate::{Color, Settings};
+use std::cell::RefCell;
 
 /// Shadow rays stop this fraction short of the light, as the peers do, so that a light lying
 /// on a surface is not shadowed by that surface.
 const SHADOW_SHORTEN: Real = 1e-5;
+
+/// No primitive in a [`Occluders`] slot.
+const NO_OCCLUDER: u32 = u32::MAX;
+
+/// The last-occluder cache: per bounce depth and light, the primitive that blocked the last
+/// shadow ray toward that light from that depth on this thread (or none, when that ray was
+/// unoccluded). Neighbouring shadow rays are mostly blocked by the same primitive, so it is
+/// tested first and, when it blocks the ray, the traversal is skipped; after an unoccluded ray
+/// nothing is tested first. The answer is the same either way (a shadow ray asks whether *any*
+/// primitive is hit), so images do not change.
+#[derive(Debug)]
+struct Occluders {
+    /// The [`World::id`] the slots refer to (0: none yet).
+    world: u64,
+    prims: Vec<u32>,
+}
+
+impl Occluders {
+    /// Readies the slots for `world`: cleared when the world changed, grown (the only
+    /// allocation, once per thread and world) when it has more lights.
+    fn prepare(&mut self, world: &World, max_depth: u32) {
+        if self.world != world.id() {
+            self.world = world.id();
+            self.prims.clear();
+        }
+        let slots = world.lights().len() * (max_depth as usize + 1);
+        if self.prims.len() < slots {
+            self.prims.resize(slots, NO_OCCLUDER);
+        }
+    }
+}
+
+thread_local! {
+    static OCCLUDERS: RefCell<Occluders> = const {
+        RefCell::new(Occluders {
+            world: 0,
+            prims: Vec::new(),
+        })
+    };
+}
 
 /// Traces rays through a [`World`] with an accelerator built over it.
 #[derive(Clone, Copy, Debug)]
@@ -41,12 +82,33 @@ impl<'a> Whitted<'a> {
     /// colour, not the material's). Then `ambient Kd C`, and, when `Ks > 0` and fewer than
     /// `max_depth` bounces were taken, `Ks` times the radiance along `R`. A miss is the
     /// background colour.
+    ///
+    /// Shadow rays first test the light's last occluder on this thread (see [`Occluders`]),
+    /// except when the counter counts work: traversal steps and intersection tests measure the
+    /// accelerator, and must not depend on which pixels a thread traced before. (A counter that
+    /// counts is one with state; [`accel::NoCount`] has none.)
     #[inline]
     pub fn trace<C: Counter>(&self, ray: &Ray, tally: &mut Tally<C>) -> Color {
-        self.radiance(ray, 0, tally)
+        if std::mem::size_of::<C>() != 0 {
+            return self.radiance(ray, 0, tally, None);
+        }
+        OCCLUDERS.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut occ) => {
+                occ.prepare(self.world, self.max_depth);
+                self.radiance(ray, 0, tally, Some(&mut occ.prims))
+            }
+            // Only a trace inside a trace on one thread gets here: no cache then.
+            Err(_) => self.radiance(ray, 0, tally, None),
+        })
     }
 
-    fn radiance<C: Counter>(&self, ray: &Ray, depth: u32, tally: &mut Tally<C>) -> Color {
+    fn radiance<C: Counter>(
+        &self,
+        ray: &Ray,
+        depth: u32,
+        tally: &mut Tally<C>,
+        mut occluders: Option<&mut Vec<u32>>,
+    ) -> Color {
         let w = self.world;
         let hit = self
             .accel
@@ -72,7 +134,7 @@ impl<'a> Whitted<'a> {
         let refl = ray.dir - n * (2.0 * ray.dir.dot(n));
 
         let mut color = Color::ZERO;
-        for light in w.lights() {
+        for (li, light) in w.lights().iter().enumerate() {
             let to_light = light.position - origin;
             let dist = to_light.length();
             let l = to_light / dist;
@@ -83,12 +145,23 @@ impl<'a> Whitted<'a> {
             }
             tally.rays.shadow += 1;
             let shadow = Ray::new(origin, l);
-            if self.accel.occluded_counted(
-                w,
-                &shadow,
-                dist * (1.0 - SHADOW_SHORTEN),
-                &mut tally.counter,
-            ) {
+            let t_max = dist * (1.0 - SHADOW_SHORTEN);
+            let occluded = match occluders.as_deref_mut() {
+                Some(cache) => {
+                    let slot = &mut cache[depth as usize * w.lights().len() + li];
+                    (*slot != NO_OCCLUDER && w.intersect(*slot, &shadow, t_max).is_some()) || {
+                        let found =
+                            self.accel
+                                .occluder_counted(w, &shadow, t_max, &mut tally.counter);
+                        *slot = found.unwrap_or(NO_OCCLUDER);
+                        found.is_some()
+                    }
+                }
+                None => self
+                    .accel
+                    .occluded_counted(w, &shadow, t_max, &mut tally.counter),
+            };
+            if occluded {
                 tally.hits.shadow += 1;
                 continue;
             }
@@ -110,7 +183,7 @@ impl<'a> Whitted<'a> {
             let dir = refl.normalize_or_zero();
             if dir != Vec3::ZERO {
                 let r = Ray::new(origin, dir);
-                color += self.radiance(&r, depth + 1, tally) * m.ks;
+                color += self.radiance(&r, depth + 1, tally, occluders) * m.ks;
             }
         }
         color

@@ -83,7 +83,13 @@ pub struct World {
     light_colors: Vec<Option<Color>>,
     background: Color,
     bounds: Aabb,
+    /// Unique per [`World::new`] (clones share it: same primitives), so that per-thread caches
+    /// of primitive indices never carry an index over to another world.
+    id: u64,
 }
+
+/// Source of [`World::id`]s; 0 is never handed out.
+static NEXT_WORLD_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 impl World {
     /// Flattens `scene`: meshes in order into triangles, then spheres.
@@ -218,6 +224,7 @@ impl World {
             light_colors,
             background: scene.background,
             bounds,
+            id: NEXT_WORLD_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         })
     }
 
@@ -265,6 +272,11 @@ impl World {
     /// The colour of rays that hit nothing.
     pub fn background(&self) -> Color {
         self.background
+    }
+
+    /// An identifier unique to this world's primitives (shared by its clones, never 0).
+    pub fn id(&self) -> u64 {
+        self.id
     }
 
     /// Bounds of all primitives (empty for an empty world).
