@@ -32,9 +32,11 @@ impl Triangle {
     #[inline]
     pub fn intersect_watertight(&self, ray: &Ray, t_max: Real) -> Option<PrimHit> {
         let (kx, ky, kz) = (ray.kx, ray.ky, ray.kz);
-        let a = self.v[0] - ray.origin;
-        let b = self.v[1] - ray.origin;
-        let c = self.v[2] - ray.origin;
+        // Arrays, so that the permutation indexes memory directly (a `Vec3` index is a branch
+        // per access); the arithmetic is the same.
+        let a = (self.v[0] - ray.origin).to_array();
+        let b = (self.v[1] - ray.origin).to_array();
+        let c = (self.v[2] - ray.origin).to_array();
         let ax = a[kx] - ray.sx * a[kz];
         let ay = a[ky] - ray.sy * a[kz];
         let bx = b[kx] - ray.sx * b[kz];
