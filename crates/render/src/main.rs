@@ -2,7 +2,8 @@
 //!
 //! `render SCENE.{nff,obj,gltf,glb} [-o OUT.png|OUT.exr] [--accel KIND] [--width W]
 //! [--height H] [--camera FROM,AT,UP,FOV] [--light X,Y,Z[,R,G,B]]... [--allow-outside-uris]
-//! [--depth D] [--ambient K] [--threads N] [--linear-png] [--stats FILE.json] [--quiet]`
+//! [--precision f32|f64] [--spp N] [--depth D] [--ambient K] [--threads N] [--linear-png]
+//! [--stats FILE.json] [--quiet]`
 //!
 //! Exit status: 0 on success; 2 for bad arguments and for scenes that cannot be loaded (one
 //! line on stderr naming the file, the line or element and what was expected; no image is
@@ -121,6 +122,12 @@ struct Args {
     #[arg(long, default_value_t = shade::DEFAULT_MAX_DEPTH,
           value_parser = clap::value_parser!(u32).range(0..=MAX_DEPTH as i64))]
     depth: u32,
+    /// Primary rays per pixel (antialiasing), averaged: a k x k grid when N = k^2, else a
+    /// stratified lattice. Costs N times the render time of 1; the default 1 is the paper's
+    /// (and the peers') one ray through each pixel centre.
+    #[arg(long, default_value_t = 1,
+          value_parser = clap::value_parser!(u32).range(1..=i64::from(shade::MAX_SPP)))]
+    spp: u32,
     /// Ambient term K: adds K * Kd * colour at every hit.
     #[arg(long, default_value_t = 0.0, value_parser = parse_ambient)]
     ambient: f32,
@@ -442,6 +449,7 @@ fn run(args: &Args) -> Result<(), Failure> {
     let settings = Settings {
         max_depth: args.depth,
         ambient: args.ambient,
+        spp: args.spp,
         count_work: args.stats.is_some(),
         ..Settings::default()
     };
@@ -469,10 +477,10 @@ fn run(args: &Args) -> Result<(), Failure> {
     let params = args.accel_params();
     let outcome = match args.precision {
         Precision::F32 => single::run(
-            &scene, width, height, args.accel, &params, &settings, &stages, control,
+            scene, width, height, args.accel, &params, &settings, &stages, control,
         ),
         Precision::F64 => double::run(
-            &scene, width, height, args.accel, &params, &settings, &stages, control,
+            scene, width, height, args.accel, &params, &settings, &stages, control,
         ),
     };
     bar.finish_and_clear();
@@ -492,7 +500,6 @@ fn run(args: &Args) -> Result<(), Failure> {
         Stop::Setup(e) => Failure::Input(anyhow!("{}: {e}", args.scene.display())),
         Stop::Cancelled(e) => Failure::Other(e.into()),
     })?;
-    drop(scene);
     if added_headlight && !args.quiet {
         eprintln!(
             "warning: {}: the scene has no lights: added a white headlight at the camera",
@@ -524,7 +531,7 @@ fn run(args: &Args) -> Result<(), Failure> {
                 extra: tree_figures(tree.as_ref()),
             },
             precision: precision_name(args.precision).to_string(),
-            render: RenderSection::new(render_s, width, height, &rendered.stats),
+            render: RenderSection::new(render_s, width, height, args.spp, &rendered.stats),
             memory: mem.clone(),
         };
         let f = (|| -> anyhow::Result<AtomicFile> {
@@ -576,7 +583,8 @@ fn run(args: &Args) -> Result<(), Failure> {
             mem.bytes_per_primitive
         );
         eprintln!(
-            "render {width}x{height}, depth {}, {} threads: {:.3} s",
+            "render {width}x{height}, {} spp, depth {}, {} threads: {:.3} s",
+            args.spp,
             args.depth,
             rayon::current_num_threads(),
             render_s
@@ -741,6 +749,16 @@ mod tests {
         assert!(parse(&["--ambient", "-1"]).is_err());
         assert!(parse(&["--accel", "octree"]).is_err());
         assert!(parse(&["--threads", "0"]).is_err());
+        assert!(parse(&["--spp", "0"]).is_err());
+        assert!(parse(&["--spp", "5000"]).is_err());
+        assert_eq!(parse(&["--spp", "16"]).unwrap().spp, 16);
+        assert_eq!(a.spp, 1);
+        assert_eq!(a.precision, Precision::F32);
+        assert_eq!(
+            parse(&["--precision", "f64"]).unwrap().precision,
+            Precision::F64
+        );
+        assert!(parse(&["--precision", "f16"]).is_err());
         assert!(parse(&["--ambient", "0.1", "--depth", "0", "--linear-png"]).is_ok());
     }
 }

@@ -8,10 +8,12 @@ use accel::{AccelKind, AccelParams};
 use anyhow::anyhow;
 use shade::{Control, Settings};
 
-/// Builds the world, camera and accelerator of `scene` and renders it.
+/// Builds the world, camera and accelerator of `scene` and renders it. The scene is taken by
+/// value and dropped once the world holds its primitives: the tree is built without it in
+/// memory (peak memory).
 #[allow(clippy::too_many_arguments)]
 pub fn run(
-    scene: &scene::Scene,
+    scene: scene::Scene,
     width: u32,
     height: u32,
     kind: AccelKind,
@@ -20,9 +22,10 @@ pub fn run(
     stages: &dyn Stages,
     control: Control<'_>,
 ) -> Result<Outcome, Stop> {
-    let mut world = sh::World::new(scene).map_err(|e| Stop::Setup(anyhow!(e)))?;
+    let mut world = sh::World::new(&scene).map_err(|e| Stop::Setup(anyhow!(e)))?;
     let camera = sh::Camera::for_scene(scene.camera.as_ref(), &world.bounding_box(), width, height)
         .map_err(|e| Stop::Setup(anyhow!(e)))?;
+    drop(scene);
     let added_headlight = world.lights().is_empty();
     if added_headlight {
         // An unlit scene (OBJ and glTF files bring none) would render black.

@@ -2,7 +2,7 @@
 //!
 //! Shape: `{"scene": {"triangles", "spheres", "lights"}, "accel": {"kind", "build_seconds", ...},
 //! "precision": "f32" | "f64",
-//! "render": {"seconds", "width", "height", "rays": {"primary", "shadow", "reflection"},
+//! "render": {"seconds", "width", "height", "spp", "rays": {"primary", "shadow", "reflection"},
 //! "hits": {...}, "traversal_steps", "intersection_tests"}, "memory": {"primitive_bytes",
 //! "shading_bytes", "accel_bytes", "bytes_per_primitive"}}`. The accel section takes any
 //! further keys (tree structure figures) through [`AccelSection::extra`].
@@ -73,6 +73,8 @@ pub struct RenderSection {
     pub seconds: f64,
     pub width: u32,
     pub height: u32,
+    /// Primary rays per pixel (`--spp`).
+    pub spp: u32,
     pub rays: Kinds,
     pub hits: Kinds,
     pub traversal_steps: u64,
@@ -97,11 +99,12 @@ impl From<ByKind> for Kinds {
 }
 
 impl RenderSection {
-    pub fn new(seconds: f64, width: u32, height: u32, s: &RenderStats) -> RenderSection {
+    pub fn new(seconds: f64, width: u32, height: u32, spp: u32, s: &RenderStats) -> RenderSection {
         RenderSection {
             seconds,
             width,
             height,
+            spp,
             rays: s.rays.into(),
             hits: s.hits.into(),
             traversal_steps: s.work.traversal_steps,
@@ -130,7 +133,7 @@ mod tests {
                 extra,
             },
             precision: "f64".into(),
-            render: RenderSection::new(1.5, 4, 2, &RenderStats::default()),
+            render: RenderSection::new(1.5, 4, 2, 9, &RenderStats::default()),
             memory: MemorySection::new(5, 2 * 36 + 3 * 16, 10, 30),
         };
         let v = serde_json::to_value(&f).unwrap();
@@ -144,6 +147,7 @@ mod tests {
         assert_eq!(v["render"]["rays"]["reflection"], 0);
         assert_eq!(v["render"]["intersection_tests"], 0);
         assert_eq!(v.as_object().unwrap().len(), 5);
-        assert_eq!(v["render"].as_object().unwrap().len(), 7);
+        assert_eq!(v["render"]["spp"], 9);
+        assert_eq!(v["render"].as_object().unwrap().len(), 8);
     }
 }

@@ -165,8 +165,15 @@ impl Camera {
     /// is a unit vector.
     #[inline]
     pub fn ray(&self, x: u32, y: u32) -> Ray {
-        let u = (2.0 * (x as Real + 0.5) / self.width as Real - 1.0) * self.half_w;
-        let v = (1.0 - 2.0 * (y as Real + 0.5) / self.height as Real) * self.half_h;
+        self.ray_at(x, y, 0.5, 0.5)
+    }
+
+    /// The ray through the point `(dx, dy)` of pixel `(x, y)`, both in `[0, 1)` from its
+    /// top-left corner (`0.5, 0.5` is the centre).
+    #[inline]
+    pub fn ray_at(&self, x: u32, y: u32, dx: Real, dy: Real) -> Ray {
+        let u = (2.0 * (x as Real + dx) / self.width as Real - 1.0) * self.half_w;
+        let v = (1.0 - 2.0 * (y as Real + dy) / self.height as Real) * self.half_h;
         let d = (self.fwd + self.right * u + self.up * v).normalize();
         Ray::new(self.origin, d)
     }

@@ -21,6 +21,9 @@ pub struct Settings {
     pub ambient: f32,
     /// Tile edge in pixels, `1..=MAX_TILE_SIZE` (clamped).
     pub tile_size: u32,
+    /// Primary rays per pixel (antialiasing), on the stratified pattern of
+    /// [`sample_offsets`]; their radiance is averaged. 1: one ray through the pixel centre.
+    pub spp: u32,
     /// Count the accelerator's traversal steps and intersection tests
     /// ([`RenderStats::work`]); off, the uncounted code path runs.
     pub count_work: bool,
@@ -32,6 +35,7 @@ impl Default for Settings {
             max_depth: DEFAULT_MAX_DEPTH,
             ambient: 0.0,
             tile_size: DEFAULT_TILE_SIZE,
+            spp: 1,
             count_work: false,
         }
     }
@@ -46,6 +50,36 @@ impl Settings {
     pub fn tile_count(&self, width: u32, height: u32) -> usize {
         let t = self.tile();
         width.div_ceil(t) as usize * height.div_ceil(t) as usize
+    }
+}
+
+/// The largest `spp` the renderer accepts.
+pub const MAX_SPP: u32 = 4096;
+
+/// Where the `spp` samples of a pixel go, as offsets in `[0, 1)^2` from its top-left corner:
+/// the centre for one sample; the centres of a `k x k` grid when `spp = k^2` (stratified in
+/// both axes); otherwise a rank-1 lattice, `x_i = (i + 1/2)/spp` and
+/// `y_i = frac((i + 1/2) / golden ratio)`, stratified in x and well spread in y. Deterministic,
+/// so images are reproducible and the same for every accelerator.
+pub fn sample_offsets(spp: u32) -> Vec<(f64, f64)> {
+    let n = spp.clamp(1, MAX_SPP);
+    let k = (f64::from(n).sqrt().round() as u32).max(1);
+    if k * k == n {
+        let step = 1.0 / f64::from(k);
+        (0..n)
+            .map(|i| {
+                let (col, row) = (i % k, i / k);
+                ((f64::from(col) + 0.5) * step, (f64::from(row) + 0.5) * step)
+            })
+            .collect()
+    } else {
+        let inv_phi = 0.5 * (5f64.sqrt() - 1.0);
+        (0..n)
+            .map(|i| {
+                let c = f64::from(i) + 0.5;
+                (c / f64::from(n), (c * inv_phi).fract())
+            })
+            .collect()
     }
 }
 

@@ -52,8 +52,8 @@ mod stats;
 
 pub use errors::{CameraError, WorldError};
 pub use film::{
-    Cancelled, Control, Film, Rendered, Settings, DEFAULT_MAX_DEPTH, DEFAULT_TILE_SIZE,
-    MAX_TILE_SIZE,
+    sample_offsets, Cancelled, Control, Film, Rendered, Settings, DEFAULT_MAX_DEPTH,
+    DEFAULT_TILE_SIZE, MAX_SPP, MAX_TILE_SIZE,
 };
 pub use stats::{ByKind, RenderStats, Tally, WorkCounter};
 

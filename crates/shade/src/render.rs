@@ -1,9 +1,10 @@
 //! The parallel tile renderer.
 
 use super::acc::{Accel, NoCount, RayCounts};
+use super::geo::Real;
 use super::{Camera, Whitted, World};
 use crate::stats::{RenderStats, Tally, WorkCounter};
-use crate::{Cancelled, Control, Film, Rendered, Settings, MAX_TILE_SIZE};
+use crate::{sample_offsets, Cancelled, Color, Control, Film, Rendered, Settings, MAX_TILE_SIZE};
 use glam::Vec3;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -41,6 +42,10 @@ fn render_with<C: WorkCounter + Send>(
     let tiles_x = width.div_ceil(tile);
     let tile_count = settings.tile_count(width, height);
     let tracer = Whitted::new(world, accel, settings);
+    let samples: Vec<(Real, Real)> = sample_offsets(settings.spp)
+        .into_iter()
+        .map(|(dx, dy)| (dx as Real, dy as Real))
+        .collect();
     let film = Mutex::new(Film::new(width, height));
     let done = AtomicUsize::new(0);
 
@@ -59,9 +64,15 @@ fn render_with<C: WorkCounter + Send>(
             let mut tally = Tally::<C>::default();
             for y in y0..y1 {
                 for x in x0..x1 {
-                    let ray = camera.ray(x, y);
-                    buf[(y - y0) as usize * tw + (x - x0) as usize] =
-                        tracer.trace(&ray, &mut tally);
+                    let pixel = if let [(dx, dy)] = samples[..] {
+                        tracer.trace(&camera.ray_at(x, y, dx, dy), &mut tally)
+                    } else {
+                        let sum = samples.iter().fold(Color::ZERO, |acc, &(dx, dy)| {
+                            acc + tracer.trace(&camera.ray_at(x, y, dx, dy), &mut tally)
+                        });
+                        sum * (1.0 / samples.len() as f32)
+                    };
+                    buf[(y - y0) as usize * tw + (x - x0) as usize] = pixel;
                 }
             }
             {

@@ -596,3 +596,77 @@ fn a_large_sphere_lit_at_grazing_angles_never_shadows_itself() {
     assert!(out.stats.rays.shadow > 1000, "{:?}", out.stats.rays);
     assert_eq!(out.stats.hits.shadow, 0);
 }
+
+#[test]
+fn sample_patterns_are_stratified() {
+    assert_eq!(sample_offsets(1), vec![(0.5, 0.5)]);
+    // k x k: one sample in each of the k^2 cells.
+    for k in [2u32, 3, 4] {
+        let s = sample_offsets(k * k);
+        let mut cells = vec![0; (k * k) as usize];
+        for &(x, y) in &s {
+            assert!((0.0..1.0).contains(&x) && (0.0..1.0).contains(&y));
+            cells[((y * f64::from(k)) as u32 * k + (x * f64::from(k)) as u32) as usize] += 1;
+        }
+        assert!(cells.iter().all(|&c| c == 1), "k = {k}: {cells:?}");
+    }
+    // Any other count: one sample per column stratum, spread in y.
+    for n in [2u32, 3, 5, 7] {
+        let s = sample_offsets(n);
+        let mut cols: Vec<u32> = s.iter().map(|&(x, _)| (x * f64::from(n)) as u32).collect();
+        cols.sort_unstable();
+        assert_eq!(cols, (0..n).collect::<Vec<_>>());
+        assert!(s.iter().all(|&(_, y)| (0.0..1.0).contains(&y)));
+    }
+}
+
+#[test]
+fn more_samples_antialias_an_edge_and_count_every_ray() {
+    // A white square on black filling the left part of a 16x16 image: with 16 samples per
+    // pixel the pixels on its edge are partly covered (strictly between the two colours),
+    // with 1 sample each pixel is one or the other.
+    let scene = Scene {
+        meshes: vec![square_z(0.0, 1.0, 0)],
+        lights: vec![light(Vec3::new(0.0, 0.0, 10.0))],
+        background: Vec3::ZERO,
+        spheres: vec![],
+        ..small_scene()
+    };
+    let world = World::new(&scene).unwrap();
+    // Looking at the square's right edge x = 1, off-centre so the edge crosses pixels.
+    let camera = Camera::look_at(
+        Vec3::new(1.03, 0.0, 3.0),
+        Vec3::new(1.03, 0.0, 0.0),
+        Vec3::Y,
+        20.0,
+        16,
+        16,
+    )
+    .unwrap();
+    let run = |kind, spp| {
+        let accel = Accel::build(kind, &world);
+        let settings = Settings {
+            spp,
+            ..Settings::default()
+        };
+        render(&world, &accel, &camera, &settings, Control::default()).unwrap()
+    };
+    let one = run(AccelKind::Kd, 1);
+    let many = run(AccelKind::Kd, 16);
+    assert_eq!(many.stats.rays.primary, 16 * 16 * 16);
+    assert_eq!(many.film, run(AccelKind::None, 16).film);
+    let lit = one.film.get(0, 8).x;
+    assert!(lit > 0.1 && one.film.get(15, 8) == world.background());
+    let partial = |f: &Film| {
+        f.pixels()
+            .iter()
+            .filter(|p| p.x > 0.02 * lit && p.x < 0.98 * lit)
+            .count()
+    };
+    assert_eq!(partial(&one.film), 0);
+    assert!(
+        partial(&many.film) >= 16,
+        "{} partial pixels",
+        partial(&many.film)
+    );
+}
