@@ -10,6 +10,7 @@ mod chart;
 mod peers;
 mod scaling;
 mod scenes;
+mod tradeoff;
 
 #[derive(Parser, Debug)]
 #[command(name = "xtask", about = "sahara repository tasks")]
@@ -29,6 +30,9 @@ enum Command {
     /// writes target/bench/table2.{md,json}; `--quick` runs it small, in seconds; `--peers` adds
     /// POV-Ray and Embree on the same job.
     Bench(bench::Args),
+    /// Sweeps the speed/accuracy knobs and reports time against image error, plus the extremes
+    /// report; writes target/bench/tradeoff.{md,json,png}; `--quick` runs it small.
+    Tradeoff(tradeoff::Args),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -36,5 +40,6 @@ fn main() -> anyhow::Result<()> {
         Command::KdScaling(args) => scaling::run(&args),
         Command::Scenes(args) => scenes::run(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Tradeoff(args) => tradeoff::run(&args),
     }
 }
