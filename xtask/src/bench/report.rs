@@ -166,6 +166,10 @@ pub struct Record {
     /// Havran's N_TS and N_IT: traversal steps and intersection tests per ray (all kinds).
     pub nts_per_ray: f64,
     pub nit_per_ray: f64,
+    /// Primitives, shading data and tree over the number of primitives (what `--stats` calls
+    /// `memory.bytes_per_primitive`); 0 in results saved before it was recorded.
+    #[serde(default)]
+    pub bytes_per_primitive: f64,
 }
 
 /// A scene as benchmarked.
@@ -384,11 +388,11 @@ impl Report {
         let _ = writeln!(s);
         let _ = writeln!(
             s,
-            "| scene | accel | build s (min–max) | render s (min–max) | rays primary / shadow / reflection | Mrays/s | nodes | leaves | depth | references | N_TS/ray | N_IT/ray |"
+            "| scene | accel | build s (min–max) | render s (min–max) | rays primary / shadow / reflection | Mrays/s | nodes | leaves | depth | references | N_TS/ray | N_IT/ray | bytes/prim |"
         );
         let _ = writeln!(
             s,
-            "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+            "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
         );
         for r in &self.records {
             let spread = |x: &Spread| {
@@ -419,7 +423,7 @@ impl Report {
             };
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {}{} | {} | {} | {} | {} | {} | {} | {:.1} | {:.1} |",
+                "| {} | {} | {} | {}{} | {} | {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.1} |",
                 r.scene,
                 r.accel,
                 spread(&r.build_s),
@@ -433,6 +437,7 @@ impl Report {
                 tree(r.tree.references),
                 r.nts_per_ray,
                 r.nit_per_ray,
+                r.bytes_per_primitive,
             );
         }
         let _ = writeln!(s);
