@@ -10,9 +10,8 @@
 //! and max error in linear RGB, the share of pixels whose sRGB values differ by more than
 //! 1/255, and mean FLIP.
 //!
-//! The reference the issue asks for is f64, exact build, brute-force-checked, 16 spp, depth 8.
-//! Until `--spp` lands it is f64, kd exact, depth 8, 1 spp, checked against f64 brute force (on
-//! every `--none-every`-th row for tree and balls, in full for ships); the report says so.
+//! The reference is the issue's: f64, kd exact, depth 8, 16 spp, checked against f64 brute force
+//! at 16 spp (on every `--none-every`-th row for tree and balls, in full for ships).
 //!
 //! Checked before anything is reported: every setting of equal depth, precision and spp made
 //! the same image bit for bit (the tree's shape is a speed knob only), `none` on its rows
@@ -59,6 +58,8 @@ const QUICK_TREE: u32 = 8;
 const QUICK_BALLS: u32 = 4;
 /// The reference's reflection depth.
 const REFERENCE_DEPTH: u32 = 8;
+/// Samples per pixel of the reference image.
+const REFERENCE_SPP: u32 = 16;
 /// The reference's kd build.
 const REFERENCE_BUILD: KdBuild = KdBuild::Exact;
 /// The SAH constants every tree's cost is reported at (the kd defaults).
@@ -154,7 +155,9 @@ impl Setting {
     fn reference() -> Setting {
         Setting {
             knob: "reference",
-            label: format!("f64, kd exact, depth {REFERENCE_DEPTH}, 1 spp (the reference)"),
+            label: format!(
+                "f64, kd exact, depth {REFERENCE_DEPTH}, {REFERENCE_SPP} spp (the reference)"
+            ),
             params: AccelParams {
                 kd: KdParams {
                     build: REFERENCE_BUILD,
@@ -164,6 +167,7 @@ impl Setting {
             },
             depth: REFERENCE_DEPTH,
             precision: Precision::Double,
+            spp: REFERENCE_SPP,
             ..Setting::base()
         }
     }
@@ -296,7 +300,14 @@ pub fn sweep(none_stride: u32) -> Vec<Setting> {
         knob: "precision",
         ..Setting::reference()
     });
-    // spp: wired when `Settings::spp` lands: add spp 4 / 16 variants of the base here.
+    for spp in [4, 16] {
+        s.push(Setting {
+            knob: "spp",
+            label: format!("f32, kd, depth 3, {spp} spp"),
+            spp,
+            ..Setting::base()
+        });
+    }
     s
 }
 
@@ -358,15 +369,9 @@ fn rows_of(coverage: Coverage, height: u32) -> Vec<u32> {
 
 /// Builds and renders one setting in its precision (`tradeoff_precision.rs`).
 pub fn render_setting(case: &SceneCase, s: &Setting, repeats: u32) -> Result<Measured> {
-    // spp: wired when `Settings::spp` lands (into `Settings { spp, .. }` below); until then
-    // only 1 sample per pixel exists.
-    ensure!(
-        s.spp == 1,
-        "{} spp: samples per pixel are not on this branch yet",
-        s.spp
-    );
     let settings = Settings {
         max_depth: s.depth,
+        spp: s.spp,
         ..Settings::default()
     };
     let sah = (SAH_C_T, SAH_C_I);
@@ -579,11 +584,6 @@ fn measure(args: &Args) -> Result<Report> {
         scaled::HEIGHT,
         t.elapsed().as_secs_f64()
     ));
-    notes.push(
-        "spp: only 1 sample per pixel exists on this branch; the spp sweep (and the reference's \
-         16 spp) are added when `Settings::spp` lands."
-            .to_string(),
-    );
     Ok(Report {
         mode: if args.quick { "quick" } else { "full" }.to_string(),
         width: size,
@@ -591,8 +591,8 @@ fn measure(args: &Args) -> Result<Report> {
         repeats,
         threads: rayon::current_num_threads(),
         reference: format!(
-            "f64, kd exact, depth {REFERENCE_DEPTH}, 1 spp, checked against f64 brute force \
-             (the issue's reference has 16 spp: not available until `Settings::spp` lands)"
+            "f64, kd exact, depth {REFERENCE_DEPTH}, {REFERENCE_SPP} spp, checked against f64 \
+             brute force at {REFERENCE_SPP} spp"
         ),
         flip: "mean FLIP (LDR, 67 pixels per degree) of the 8-bit sRGB images, nv-flip 0.1.2"
             .to_string(),
@@ -892,10 +892,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_sweep_varies_one_knob_at_a_time_and_knows_only_1_spp() {
+    fn the_sweep_varies_one_knob_at_a_time() {
         let s = sweep(8);
         assert_eq!(s[0], Setting::base());
-        assert!(s.iter().all(|x| x.spp == 1));
+        for x in &s {
+            let reference = x.label == Setting::reference().label;
+            assert_eq!(x.spp != 1, x.knob == "spp" || reference, "{}", x.label);
+        }
+        let spps: Vec<u32> = s
+            .iter()
+            .filter(|x| x.knob == "spp")
+            .map(|x| x.spp)
+            .collect();
+        assert_eq!(spps, vec![4, 16]);
         // Every setting but the depth sweep and the reference renders at the default depth;
         // only the precision knob renders in f64.
         for x in &s {
@@ -932,13 +941,13 @@ mod tests {
         }
         let r = Setting::reference();
         assert_eq!(
-            (r.precision, r.accel, r.params.kd.build, r.depth),
-            (Precision::Double, AccelKind::Kd, KdBuild::Exact, 8)
+            (r.precision, r.accel, r.params.kd.build, r.depth, r.spp),
+            (Precision::Double, AccelKind::Kd, KdBuild::Exact, 8, 16)
         );
     }
 
     #[test]
-    fn f64_renders_and_unavailable_spp_is_refused_not_faked() {
+    fn f64_and_spp_render_and_sampled_rows_match_the_full_render() {
         let case = SceneCase::new("ships".into(), spd::ships(), 8).unwrap();
         let f32_image = render_setting(&case, &Setting::base(), 1).unwrap();
         let f64_setting = Setting {
@@ -950,11 +959,28 @@ mod tests {
         // The same picture, not the same bits.
         assert!(metrics::rmse(&f32_image.pixels, &f64_image.pixels) < 0.05);
         assert!(f64_image.sah_cost > 0.0 && f64_image.nodes > 0);
-        let spp = Setting {
-            spp: 16,
+        // 4 spp: antialiased, so not the 1-spp image; the row-sampled path (brute force on
+        // big scenes) traces the same pixels as the full render, bit for bit.
+        let spp4 = Setting {
+            spp: 4,
             ..Setting::base()
         };
-        assert!(render_setting(&case, &spp, 1).is_err());
+        let full = render_setting(&case, &spp4, 1).unwrap();
+        assert_ne!(full.pixels, f32_image.pixels);
+        let rows = Setting {
+            coverage: Coverage::Rows { stride: 4 },
+            ..spp4
+        };
+        let sampled = render_setting(&case, &rows, 1).unwrap();
+        let w = case.width() as usize;
+        for (k, &y) in sampled.rows.iter().enumerate() {
+            let y = y as usize;
+            assert_eq!(
+                sampled.pixels[k * w..(k + 1) * w],
+                full.pixels[y * w..(y + 1) * w],
+                "row {y}"
+            );
+        }
     }
 
     #[test]
@@ -980,11 +1006,11 @@ mod tests {
             }
             assert_eq!(r.flip.is_some(), r.accel != "none", "{}", r.setting);
         }
-        // All settings of depth 3 and one precision made one image: the same errors.
+        // All settings of depth 3, one precision and 1 spp made one image: the same errors.
         for precision in ["f32", "f64"] {
-            let mut same = records
-                .iter()
-                .filter(|r| r.depth == 3 && r.accel != "none" && r.precision == precision);
+            let mut same = records.iter().filter(|r| {
+                r.depth == 3 && r.spp == 1 && r.accel != "none" && r.precision == precision
+            });
             let base = same.next().unwrap();
             for r in same {
                 assert_eq!(
@@ -995,6 +1021,21 @@ mod tests {
                 );
             }
         }
+        // More samples come closer to the 16-spp reference.
+        let err = |spp: u32| {
+            records
+                .iter()
+                .find(|r| r.knob == "spp" && r.spp == spp)
+                .map(|r| r.rmse)
+                .unwrap()
+        };
+        let base = records.iter().find(|r| r.knob == "base").unwrap().rmse;
+        assert!(
+            err(16) < err(4) && err(4) < base,
+            "{base} {} {}",
+            err(4),
+            err(16)
+        );
         assert!(records.iter().any(|r| r.pareto));
         let report = Report {
             mode: "test".into(),

@@ -119,6 +119,11 @@ fn trace_rows(
     rows: &[u32],
 ) -> Vec<Color> {
     let tracer = sh::Whitted::new(world, accel, settings);
+    let samples: Vec<(acc::Real, acc::Real)> = sahara::shade::sample_offsets(settings.spp)
+        .into_iter()
+        .map(|(dx, dy)| (dx as acc::Real, dy as acc::Real))
+        .collect();
+    let samples = &samples;
     let w = camera.width();
     let per_row: Vec<Vec<Color>> = rows
         .par_iter()
@@ -126,7 +131,7 @@ fn trace_rows(
         .map(|(y, x0)| {
             let mut tally = Tally::<NoCount>::default();
             (x0..(x0 + 16).min(w))
-                .map(|x| tracer.trace(&camera.ray(x, y), &mut tally))
+                .map(|x| tracer.pixel(camera, x, y, samples, &mut tally))
                 .collect()
         })
         .collect();

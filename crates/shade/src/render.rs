@@ -4,7 +4,7 @@ use super::acc::{Accel, NoCount, RayCounts};
 use super::geo::Real;
 use super::{Camera, Whitted, World};
 use crate::stats::{RenderStats, Tally, WorkCounter};
-use crate::{sample_offsets, Cancelled, Color, Control, Film, Rendered, Settings, MAX_TILE_SIZE};
+use crate::{sample_offsets, Cancelled, Control, Film, Rendered, Settings, MAX_TILE_SIZE};
 use glam::Vec3;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -64,15 +64,8 @@ fn render_with<C: WorkCounter + Send>(
             let mut tally = Tally::<C>::default();
             for y in y0..y1 {
                 for x in x0..x1 {
-                    let pixel = if let [(dx, dy)] = samples[..] {
-                        tracer.trace(&camera.ray_at(x, y, dx, dy), &mut tally)
-                    } else {
-                        let sum = samples.iter().fold(Color::ZERO, |acc, &(dx, dy)| {
-                            acc + tracer.trace(&camera.ray_at(x, y, dx, dy), &mut tally)
-                        });
-                        sum * (1.0 / samples.len() as f32)
-                    };
-                    buf[(y - y0) as usize * tw + (x - x0) as usize] = pixel;
+                    buf[(y - y0) as usize * tw + (x - x0) as usize] =
+                        tracer.pixel(camera, x, y, &samples, &mut tally);
                 }
             }
             {

@@ -3,7 +3,7 @@
 
 use super::acc::{Accel, Counter, PrimitiveSet};
 use super::geo::{offset_ray_origin, Ray, Real, Vec3};
-use super::World;
+use super::{Camera, World};
 use crate::stats::Tally;
 use crate::{Color, Settings};
 use std::cell::RefCell;
@@ -87,6 +87,28 @@ impl<'a> Whitted<'a> {
     /// except when the counter counts work: traversal steps and intersection tests measure the
     /// accelerator, and must not depend on which pixels a thread traced before. (A counter that
     /// counts is one with state; [`accel::NoCount`] has none.)
+    /// The colour of pixel `(x, y)`: the mean radiance of the primary rays through the
+    /// `samples` offsets in it (see [`sample_offsets`](crate::sample_offsets)), added in order;
+    /// one sample is traced as is. [`render`](super::render) and row-sampled measurements share
+    /// it, so their pixels agree bit for bit.
+    #[inline]
+    pub fn pixel<C: Counter>(
+        &self,
+        camera: &Camera,
+        x: u32,
+        y: u32,
+        samples: &[(Real, Real)],
+        tally: &mut Tally<C>,
+    ) -> Color {
+        if let [(dx, dy)] = samples {
+            return self.trace(&camera.ray_at(x, y, *dx, *dy), tally);
+        }
+        let sum = samples.iter().fold(Color::ZERO, |acc, &(dx, dy)| {
+            acc + self.trace(&camera.ray_at(x, y, dx, dy), tally)
+        });
+        sum * (1.0 / samples.len() as f32)
+    }
+
     #[inline]
     pub fn trace<C: Counter>(&self, ray: &Ray, tally: &mut Tally<C>) -> Color {
         if std::mem::size_of::<C>() != 0 {
