@@ -17,17 +17,19 @@ pub const HIT_POINT_REL_ERROR: Real = 8.0 * Real::EPSILON;
 ///    ray origins"): this covers points whose coordinates are small against the primitive they
 ///    lie on (a large sphere's cap near a coordinate plane), where ulps of the point say
 ///    nothing about its error;
-/// 2. each coordinate then moves a further 256 ulps along `n` by integer arithmetic on its
+/// 2. each coordinate then moves a further 8 ulps along `n` by integer arithmetic on its
 ///    bits, after Wächter and Binder, "A Fast and Robust Method for Avoiding
 ///    Self-Intersection", Ray Tracing Gems, ch. 6 (2019), covering the rounding of step 1 and
-///    of the ray's own arithmetic. The chapter's absolute step near the origin (2^-16 within
+///    of the ray's own arithmetic. The chapter's 256 ulps stood in for the error bound that
+///    step 1 now supplies; kept, they cost f32 its contact shadows as soon as a scene lies
+///    away from the origin (0.016 units at 1e3, 1 unit at 1e5). The chapter's absolute step near the origin (2^-16 within
 ///    1/32 of it) is left out: step 1 sizes that case from the primitive, so scenes a million
 ///    times smaller than 1 keep their shadows.
 ///
 /// # Numerical robustness
 /// Needs no epsilon tuned per scene; valid for `n` of any length (only its direction is used).
 pub fn offset_ray_origin(p: Vec3, n: Vec3, error: Real) -> Vec3 {
-    const INT_SCALE: Real = 256.0;
+    const INT_SCALE: Real = 8.0;
     let n = n.normalize_or_zero();
     let d = error * (n.x.abs() + n.y.abs() + n.z.abs());
     let past = p + n * d;
