@@ -3,54 +3,11 @@
 
 use glam::Vec3;
 use sahara::accel::{Accel, AccelKind};
+use sahara::fixtures::extreme::uv_sphere;
 use sahara::scene::{Light, Material, Mesh, Scene};
 use sahara::shade::{render, Camera, Control, Settings, World};
 
 const BACKGROUND: Vec3 = Vec3::new(0.25, 0.5, 1.0);
-
-/// A closed UV sphere of `2 * rings * (segments - 1)` triangles sharing their vertices
-/// (poles included), so any gap a ray finds is a crack in the intersection test.
-fn uv_sphere(center: Vec3, r: f32, rings: u32, segments: u32) -> Mesh {
-    let mut positions = vec![center + Vec3::Z * r];
-    for i in 1..rings {
-        let theta = std::f64::consts::PI * f64::from(i) / f64::from(rings);
-        for j in 0..segments {
-            let phi = 2.0 * std::f64::consts::PI * f64::from(j) / f64::from(segments);
-            let d = glam::DVec3::new(
-                theta.sin() * phi.cos(),
-                theta.sin() * phi.sin(),
-                theta.cos(),
-            );
-            positions.push(center + d.as_vec3() * r);
-        }
-    }
-    positions.push(center - Vec3::Z * r);
-    let south = positions.len() as u32 - 1;
-    let ring = |i: u32, j: u32| 1 + (i - 1) * segments + j % segments;
-    let mut triangles = Vec::new();
-    for j in 0..segments {
-        triangles.push([0, ring(1, j), ring(1, j + 1)]);
-        triangles.push([south, ring(rings - 1, j + 1), ring(rings - 1, j)]);
-    }
-    for i in 1..rings - 1 {
-        for j in 0..segments {
-            let (a, b, c, d) = (
-                ring(i, j),
-                ring(i, j + 1),
-                ring(i + 1, j),
-                ring(i + 1, j + 1),
-            );
-            triangles.push([a, c, b]);
-            triangles.push([b, c, d]);
-        }
-    }
-    Mesh {
-        positions: positions.iter().map(|p| p.as_dvec3()).collect(),
-        normals: None,
-        triangles,
-        material: 0,
-    }
-}
 
 fn scene_with(meshes: Vec<Mesh>, light: Vec3) -> Scene {
     Scene {
