@@ -98,13 +98,6 @@ macro_rules! geometry_in_precision {
         pub fn vec3_to_f64(v: Vec3) -> glam::DVec3 {
             glam::DVec3::new(v.x as f64, v.y as f64, v.z as f64)
         }
-
-        /// A vector of this precision rounded to f32 (colours and film are f32 in both).
-        #[inline]
-        #[allow(clippy::unnecessary_cast)]
-        pub fn vec3_to_f32(v: Vec3) -> glam::Vec3 {
-            glam::Vec3::new(v.x as f32, v.y as f32, v.z as f32)
-        }
     };
 }
 
