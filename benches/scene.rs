@@ -12,7 +12,7 @@ use criterion::measurement::WallTime;
 use criterion::{
     criterion_group, criterion_main, BenchmarkGroup, BenchmarkId, Criterion, Throughput,
 };
-use sahara::accel::{Accel, AccelKind, AccelParams, NoCount, PrimitiveSet};
+use sahara::accel::{Accel, AccelKind, AccelParams, NoCount, PrimitiveSet, ALL_LANES, LANES};
 use sahara::geometry::{Ray, Real};
 use sahara::shade::{Camera, World};
 use sahara::spd;
@@ -94,6 +94,22 @@ fn traversal(c: &mut Criterion) {
                         .count()
                 })
             });
+            g.bench_function(
+                BenchmarkId::new(kind.name(), "nearest_primary_packets"),
+                |b| {
+                    b.iter(|| {
+                        s.primary
+                            .chunks_exact(LANES)
+                            .map(|c| {
+                                let rays: [Ray; LANES] = std::array::from_fn(|l| c[l]);
+                                let t_max = [Real::INFINITY; LANES];
+                                let hits = accel.nearest_packet(&s.world, &rays, &t_max, ALL_LANES);
+                                hits.iter().filter(|h| h.is_some()).count()
+                            })
+                            .sum::<usize>()
+                    })
+                },
+            );
             g.throughput(Throughput::Elements(s.shadow.len() as u64));
             g.bench_function(BenchmarkId::new(kind.name(), "any_hit_shadow"), |b| {
                 b.iter(|| {
@@ -103,6 +119,26 @@ fn traversal(c: &mut Criterion) {
                         .count()
                 })
             });
+            g.bench_function(
+                BenchmarkId::new(kind.name(), "any_hit_shadow_packets"),
+                |b| {
+                    b.iter(|| {
+                        s.shadow
+                            .chunks_exact(LANES)
+                            .map(|c| {
+                                let rays: [Ray; LANES] = std::array::from_fn(|l| c[l]);
+                                let found = accel.occluder_packet(
+                                    &s.world,
+                                    &rays,
+                                    &[1.0; LANES],
+                                    ALL_LANES,
+                                );
+                                found.iter().filter(|h| h.is_some()).count()
+                            })
+                            .sum::<usize>()
+                    })
+                },
+            );
             g.finish();
         }
     }

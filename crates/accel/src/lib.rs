@@ -62,6 +62,13 @@ macro_rules! accel_in_precision {
             clippy::useless_conversion,
             clippy::unnecessary_cast
         )]
+        #[path = "packet.rs"]
+        mod packet;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
         #[path = "runtime.rs"]
         mod runtime;
         #[allow(
@@ -90,6 +97,7 @@ macro_rules! accel_in_precision {
         pub use brute::BruteForce;
         pub use bsp::BspTree;
         pub use kd::{AxisCost, KdTree, SahCost};
+        pub use packet::{LaneMask, ALL_LANES, LANES};
         pub use runtime::Accel;
         pub use set::PrimitiveSet;
         pub use tree::{default_max_depth, Node, Tree, MAX_TREE_DEPTH};
@@ -101,6 +109,6 @@ pub mod double;
 pub mod single;
 
 pub use single::{
-    default_max_depth, Aabb, Accel, AxisCost, BruteForce, BspTree, Hit, KdTree, Node, PrimitiveSet,
-    Ray, Real, SahCost, Tree, MAX_TREE_DEPTH,
+    default_max_depth, Aabb, Accel, AxisCost, BruteForce, BspTree, Hit, KdTree, LaneMask, Node,
+    PrimitiveSet, Ray, Real, SahCost, Tree, ALL_LANES, LANES, MAX_TREE_DEPTH,
 };

@@ -1,5 +1,6 @@
 use super::geo::{Hit, Ray, Real};
 use super::{BruteForce, BspTree, Counter, KdTree, NoCount, PrimitiveSet, Tree};
+use super::{LaneMask, LANES};
 use crate::{AccelKind, AccelParams, TreeStats};
 
 /// An accelerator chosen at run time.
@@ -117,6 +118,48 @@ impl Accel {
             Accel::None(b) => b.occluder(prims, ray, t_max, c),
             Accel::Bsp(t) => t.tree().occluder(prims, ray, t_max, c),
             Accel::Kd(t) => t.tree().occluder(prims, ray, t_max, c),
+        }
+    }
+
+    /// [`Accel::nearest`] for the lanes of `active` in a packet of rays (other lanes get
+    /// `None`); each lane's answer is the single ray's.
+    #[inline]
+    pub fn nearest_packet<S: PrimitiveSet + ?Sized>(
+        &self,
+        prims: &S,
+        rays: &[Ray; LANES],
+        t_max: &[Real; LANES],
+        active: LaneMask,
+    ) -> [Option<Hit>; LANES] {
+        match self {
+            Accel::None(b) => std::array::from_fn(|l| {
+                (active >> l & 1 != 0)
+                    .then(|| b.nearest(prims, &rays[l], t_max[l], &mut NoCount))
+                    .flatten()
+            }),
+            Accel::Bsp(t) => t.tree().nearest_packet(prims, rays, t_max, active),
+            Accel::Kd(t) => t.tree().nearest_packet(prims, rays, t_max, active),
+        }
+    }
+
+    /// [`Accel::occluder_counted`] for the lanes of `active` in a packet of rays (other lanes
+    /// get `None`); whether a lane is occluded is the single ray's answer.
+    #[inline]
+    pub fn occluder_packet<S: PrimitiveSet + ?Sized>(
+        &self,
+        prims: &S,
+        rays: &[Ray; LANES],
+        t_max: &[Real; LANES],
+        active: LaneMask,
+    ) -> [Option<u32>; LANES] {
+        match self {
+            Accel::None(b) => std::array::from_fn(|l| {
+                (active >> l & 1 != 0)
+                    .then(|| b.occluder(prims, &rays[l], t_max[l], &mut NoCount))
+                    .flatten()
+            }),
+            Accel::Bsp(t) => t.tree().occluder_packet(prims, rays, t_max, active),
+            Accel::Kd(t) => t.tree().occluder_packet(prims, rays, t_max, active),
         }
     }
 }

@@ -28,14 +28,14 @@ use std::cell::RefCell;
 
 /// Relative rounding tolerance of coordinates and distances: 8 machine epsilons (2^-20 in f32,
 /// 2^-49 in f64).
-const REL_TOL: Real = 8.0 * Real::EPSILON;
+pub(super) const REL_TOL: Real = 8.0 * Real::EPSILON;
 
 /// A point of the ray: its distance and position (an array, so that the split axis indexes it
 /// directly).
 #[derive(Clone, Copy, Debug)]
-struct RayPoint {
-    t: Real,
-    p: [Real; 3],
+pub(super) struct RayPoint {
+    pub t: Real,
+    pub p: [Real; 3],
 }
 
 /// A deferred cell: the node and the ray's entry and exit points of it.
@@ -59,24 +59,24 @@ const EMPTY_FRAME: Frame = Frame {
 };
 
 /// One frame per tree level suffices: each inner node on the way down defers at most one child.
-const STACK_SIZE: usize = MAX_TREE_DEPTH as usize + 2;
+pub(super) const STACK_SIZE: usize = MAX_TREE_DEPTH as usize + 2;
 
 /// Per-ray constants of the traversal.
-struct RayFrame<'a> {
+pub(super) struct RayFrame<'a> {
     ray: &'a Ray,
     /// The ray's origin, direction and inverse direction as arrays (indexed by the split axis
     /// without the branches of a `Vec3` index).
-    origin: [Real; 3],
-    dir: [Real; 3],
-    inv_dir: [Real; 3],
+    pub origin: [Real; 3],
+    pub dir: [Real; 3],
+    pub inv_dir: [Real; 3],
     /// Absolute coordinate tolerance.
-    tau: Real,
+    pub tau: Real,
     /// `tau` in units of `t` along the ray's dominant axis.
-    tau_t: Real,
+    pub tau_t: Real,
 }
 
 impl<'a> RayFrame<'a> {
-    fn new(tree: &Tree, ray: &'a Ray) -> Self {
+    pub fn new(tree: &Tree, ray: &'a Ray) -> Self {
         let tau = REL_TOL * (ray.origin.abs().max_element() + tree.scale);
         let tau_t = tau / ray.dir.abs().max_element();
         RayFrame {
@@ -99,8 +99,22 @@ impl<'a> RayFrame<'a> {
         }
     }
 
+    /// The point at `t` with its axis-`k` coordinate pinned to `split` (a point on that plane).
+    ///
+    /// Built in registers by selects: assigning `p[k]` through the index would make a narrow
+    /// store that the next whole-point load cannot forward from (a store-forwarding stall, the
+    /// traversal's hottest instruction in perf).
+    #[inline(always)]
+    pub fn point_on_plane(&self, t: Real, k: usize, split: Real) -> RayPoint {
+        let q = self.point(t);
+        RayPoint {
+            t,
+            p: [0, 1, 2].map(|i| if i == k { split } else { q.p[i] }),
+        }
+    }
+
     /// The ray's interval in the tree's (padded) box, clipped to `[0, t_max]`.
-    fn root_interval(&self, tree: &Tree, t_max: Real) -> Option<(RayPoint, RayPoint)> {
+    pub fn root_interval(&self, tree: &Tree, t_max: Real) -> Option<(RayPoint, RayPoint)> {
         if tree.nodes.is_empty() || tree.bounds.is_empty() {
             return None;
         }
@@ -122,7 +136,7 @@ impl<'a> RayFrame<'a> {
     /// How far beyond a candidate's distance a cell may begin and still hold a hit that the
     /// candidate does not beat (rounding of the primitive's `t` and of the cell's entry).
     #[inline(always)]
-    fn margin(&self, t: Real) -> Real {
+    pub fn margin(&self, t: Real) -> Real {
         REL_TOL * t.abs() + self.tau_t
     }
 
@@ -337,16 +351,13 @@ fn walk_from<S, C, V>(
                         Side::Left => (left, right),
                         Side::Right => (right, left),
                     };
-                    let mut far_point = frame.point(far_entry);
-                    far_point.p[k] = split;
                     stack[top] = Frame {
                         node: far_node,
-                        entry: far_point,
+                        entry: frame.point_on_plane(far_entry, k, split),
                         exit,
                     };
                     top += 1;
-                    exit = frame.point(near_exit);
-                    exit.p[k] = split;
+                    exit = frame.point_on_plane(near_exit, k, split);
                     node_index = near_node;
                 }
                 Step::Nothing => return,

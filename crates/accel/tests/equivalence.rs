@@ -3,7 +3,9 @@
 //! triangles, primitives lying exactly in candidate planes, axis-parallel rays and rays lying in
 //! split planes.
 
-use accel::{Accel, AccelKind, AccelParams, BspParams, KdBuild, KdParams, PrimitiveSet};
+use accel::{
+    Accel, AccelKind, AccelParams, BspParams, KdBuild, KdParams, PrimitiveSet, ALL_LANES, LANES,
+};
 use geometry::{Aabb, Hit, Primitive, Ray, Real, Sphere, Triangle, Vec3};
 use proptest::prelude::*;
 
@@ -199,8 +201,68 @@ fn check(
     Ok(())
 }
 
+/// Packets of the rays, four at a time, against brute force ray by ray: all lanes, and some
+/// lanes only (the others must answer `None`), with a different `t_max` per lane.
+fn check_packets(
+    s: &Mixed,
+    trees: &[Accel],
+    brute: &Accel,
+    rays: &[Ray],
+    t_max: Real,
+) -> Result<(), TestCaseError> {
+    for (n, chunk) in rays.chunks_exact(LANES).enumerate() {
+        let packet: [Ray; LANES] = std::array::from_fn(|l| chunk[l]);
+        let limits: [Real; LANES] = std::array::from_fn(|l| t_max * [1.0, 0.5, 1.0, 2.0][l]);
+        for active in [ALL_LANES, 0b1011 >> (n % 2), 0] {
+            for tree in trees.iter().chain([brute]) {
+                let near = tree.nearest_packet(s, &packet, &limits, active);
+                let occ = tree.occluder_packet(s, &packet, &limits, active);
+                for l in 0..LANES {
+                    let on = active >> l & 1 != 0;
+                    let want = brute.nearest(s, &packet[l], limits[l]).filter(|_| on);
+                    prop_assert_eq!(near[l], want, "{} packet lane {}", tree.kind(), l);
+                    prop_assert_eq!(
+                        occ[l].is_some(),
+                        want.is_some(),
+                        "{} packet any-hit",
+                        tree.kind()
+                    );
+                    if let Some(p) = occ[l] {
+                        prop_assert!(s.intersect(p, &packet[l], limits[l]).is_some());
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn nearby(d: Vec3, spread: Real, k: usize) -> Vec3 {
+    let e = [Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z][k % 4] * spread;
+    d + e
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+    /// Packets of unrelated rays (lanes disagree on every decision) and of coherent rays (one
+    /// origin, nearby directions, as a 2x2 block of primary rays or its shadow rays).
+    #[test]
+    fn packets_return_the_brute_force_answer_per_lane(
+        s in scene(),
+        rays in prop::collection::vec(ray(), 16),
+        coherent in prop::collection::vec((ray(), prop_oneof![Just(0.0f32), 1e-3f32..0.2]), 4),
+        t_max in prop_oneof![Just(Real::INFINITY), 0.5f32..8.0],
+    ) {
+        let brute = Accel::build(AccelKind::None, &s);
+        let trees = accels(&s);
+        check_packets(&s, &trees, &brute, &rays, t_max)?;
+        let bundles: Vec<Ray> = coherent
+            .iter()
+            .flat_map(|(r, spread)| (0..LANES).map(move |k| Ray::new(r.origin, nearby(r.dir, *spread, k))))
+            .collect();
+        check_packets(&s, &trees, &brute, &bundles, t_max)?;
+    }
 
     #[test]
     fn trees_return_the_brute_force_nearest_hit(

@@ -16,7 +16,9 @@
 
 /// Declares one precision's geometry from the shared source files.
 macro_rules! geometry_in_precision {
-    ($real:ty, $vec:ty, $bits:ty, $wide:ty) => {
+    ($real:ty, $vec:ty, $bits:ty, $wide:ty, $lanes:ty) => {
+        /// Four [`Real`]s at once, for ray packets (see [`crate::lanes`]).
+        pub type Lanes = $lanes;
         /// The scalar of all geometry in this precision.
         pub type Real = $real;
         /// The 3-vector of all geometry in this precision.
@@ -101,6 +103,7 @@ macro_rules! geometry_in_precision {
     };
 }
 
+pub mod lanes;
 pub mod single;
 
 #[cfg(not(test))]

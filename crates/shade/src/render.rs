@@ -1,6 +1,6 @@
 //! The parallel tile renderer.
 
-use super::acc::{Accel, NoCount, RayCounts};
+use super::acc::{Accel, NoCount, RayCounts, LANES};
 use super::geo::Real;
 use super::{Camera, Whitted, World};
 use crate::stats::{RenderStats, Tally, WorkCounter};
@@ -62,10 +62,27 @@ fn render_with<C: WorkCounter + Send>(
             let tw = (x1 - x0) as usize;
             let mut buf = [Vec3::ZERO; (MAX_TILE_SIZE * MAX_TILE_SIZE) as usize];
             let mut tally = Tally::<C>::default();
-            for y in y0..y1 {
-                for x in x0..x1 {
-                    buf[(y - y0) as usize * tw + (x - x0) as usize] =
-                        tracer.pixel(camera, x, y, &samples, &mut tally);
+            if std::mem::size_of::<C>() == 0 {
+                // Not counting work: 2x2 blocks of pixels as ray packets (same colours).
+                for y in (y0..y1).step_by(2) {
+                    for x in (x0..x1).step_by(2) {
+                        let inside = |l: u32| x + l % 2 < x1 && y + l / 2 < y1;
+                        let active = (0..LANES as u32)
+                            .filter(|&l| inside(l))
+                            .fold(0, |m, l| m | 1 << l);
+                        let c = tracer.pixels_2x2(camera, (x, y), active, &samples, &mut tally);
+                        for l in (0..LANES as u32).filter(|&l| inside(l)) {
+                            let (px, py) = (x + l % 2 - x0, y + l / 2 - y0);
+                            buf[py as usize * tw + px as usize] = c[l as usize];
+                        }
+                    }
+                }
+            } else {
+                for y in y0..y1 {
+                    for x in x0..x1 {
+                        buf[(y - y0) as usize * tw + (x - x0) as usize] =
+                            tracer.pixel(camera, x, y, &samples, &mut tally);
+                    }
                 }
             }
             {

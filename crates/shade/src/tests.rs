@@ -456,6 +456,52 @@ fn render_matches_per_pixel_tracing_and_counts_every_tile() {
     assert_eq!(out2.stats.work, RayCounts::default());
 }
 
+/// The uncounted render traces 2x2 blocks as ray packets, the counted one ray by ray: the same
+/// pixels and tallies for every accelerator, with blocks cut by odd tile and image edges, and
+/// with several samples per pixel.
+#[test]
+fn packets_render_what_single_rays_render() {
+    let mut scene = small_scene();
+    // Mirrors (reflection rays leave the packet) and a third light.
+    scene.materials[0].ks = 0.3;
+    scene.lights.push(light(Vec3::new(0.5, 9.0, -2.0)));
+    let world = World::new(&scene).unwrap();
+    let camera = Camera::look_at(
+        Vec3::new(0.5, 3.0, 8.0),
+        Vec3::new(0.0, 0.5, 0.0),
+        Vec3::Y,
+        50.0,
+        23,
+        17,
+    )
+    .unwrap();
+    for kind in [AccelKind::None, AccelKind::Bsp, AccelKind::Kd] {
+        let accel = Accel::build(kind, &world);
+        for (tile_size, spp) in [(5, 1), (16, 1), (7, 4)] {
+            let counted = Settings {
+                tile_size,
+                spp,
+                count_work: true,
+                ..Settings::default()
+            };
+            let plain = Settings {
+                count_work: false,
+                ..counted
+            };
+            let a = render(&world, &accel, &camera, &counted, Control::default()).unwrap();
+            let b = render(&world, &accel, &camera, &plain, Control::default()).unwrap();
+            let what = format!("{kind:?}, tile {tile_size}, {spp} spp");
+            assert_eq!(a.film, b.film, "{what}");
+            assert_eq!(a.stats.rays, b.stats.rays, "{what}");
+            assert_eq!(a.stats.hits, b.stats.hits, "{what}");
+            assert!(
+                b.stats.rays.reflection > 0 && b.stats.hits.shadow > 0,
+                "{what}"
+            );
+        }
+    }
+}
+
 #[test]
 fn cancellation_skips_the_remaining_tiles() {
     let scene = small_scene();

@@ -1,11 +1,12 @@
 //! The Whitted integrator: hard shadows from point lights, Lambert plus Phong, mirror
 //! reflection, following the peers' shading (`embree_whitted.c`, `nff2pov.py`) term for term.
 
-use super::acc::{Accel, Counter, PrimitiveSet};
-use super::geo::{offset_ray_origin, Ray, Real, Vec3};
-use super::{Camera, World};
+use super::acc::{Accel, Counter, LaneMask, PrimitiveSet, LANES};
+use super::geo::{offset_ray_origin, Hit, Ray, Real, Vec3};
+use super::{Camera, PointLight, SurfacePoint, World};
 use crate::stats::Tally;
 use crate::{Color, Settings};
+use scene::Material;
 use std::cell::RefCell;
 
 /// Shadow rays stop this fraction short of the light, as the peers do, so that a light lying
@@ -135,85 +136,307 @@ impl<'a> Whitted<'a> {
         let hit = self
             .accel
             .nearest_counted(w, ray, Real::INFINITY, &mut tally.counter);
-        if depth == 0 {
-            tally.rays.primary += 1;
-        } else {
-            tally.rays.reflection += 1;
-        }
-        let Some(hit) = hit else {
+        let Some(hit) = count_hit(tally, depth, hit) else {
             return w.background();
         };
-        if depth == 0 {
-            tally.hits.primary += 1;
-        } else {
-            tally.hits.reflection += 1;
-        }
-
-        let s = w.surface(ray, &hit);
-        let m = &w.materials()[s.material];
-        let n = s.shading_normal;
-        let origin = offset_ray_origin(s.position, s.geometric_normal, s.position_error);
-        let refl = ray.dir - n * (2.0 * ray.dir.dot(n));
-
+        let sh = self.shading(ray, &hit);
         let mut color = Color::ZERO;
         for (li, light) in w.lights().iter().enumerate() {
-            // Shading sees the light from the surface point itself; only the shadow ray starts
-            // at the offset origin (an offset can be large against a light that grazes the
-            // surface, and must not turn it away).
-            let l = (light.position - s.position).normalize_or_zero();
-            let ndl = n.dot(l);
-            // NaN or zero (a light at the point itself) is skipped too.
-            if ndl.is_nan() || ndl <= 0.0 {
+            let Some(ls) = sh.toward(light) else {
                 continue;
-            }
-            let to_light = light.position - origin;
-            let dist = to_light.length();
-            if !(dist > 0.0) {
-                continue;
-            }
+            };
             tally.rays.shadow += 1;
-            let shadow = Ray::new(origin, to_light / dist);
-            let t_max = dist * (1.0 - SHADOW_SHORTEN);
             let occluded = match occluders.as_deref_mut() {
                 Some(cache) => {
-                    let slot = &mut cache[depth as usize * w.lights().len() + li];
-                    (*slot != NO_OCCLUDER && w.intersect(*slot, &shadow, t_max).is_some()) || {
+                    let slot = &mut cache[self.slot(depth, li)];
+                    (*slot != NO_OCCLUDER && w.intersect(*slot, &ls.ray, ls.t_max).is_some()) || {
                         let found =
                             self.accel
-                                .occluder_counted(w, &shadow, t_max, &mut tally.counter);
+                                .occluder_counted(w, &ls.ray, ls.t_max, &mut tally.counter);
                         *slot = found.unwrap_or(NO_OCCLUDER);
                         found.is_some()
                     }
                 }
                 None => self
                     .accel
-                    .occluded_counted(w, &shadow, t_max, &mut tally.counter),
+                    .occluded_counted(w, &ls.ray, ls.t_max, &mut tally.counter),
             };
             if occluded {
                 tally.hits.shadow += 1;
                 continue;
             }
-            // Geometry in the build's precision, colour in f32.
-            let diffuse = m.color * (m.kd * ndl as f32);
-            let mut spec = 0.0;
-            if m.ks > 0.0 {
-                let rl = refl.dot(l);
-                if rl > 0.0 {
-                    spec = m.ks * (rl as f32).powf(m.shine);
-                }
-            }
-            color += light.intensity * (diffuse + Color::splat(spec));
+            color += sh.lit(light, &ls);
         }
+        self.ambient_and_mirror(&sh, color, depth, tally, occluders)
+    }
+
+    /// The cache slot of light `li` at bounce `depth`.
+    #[inline]
+    fn slot(&self, depth: u32, li: usize) -> usize {
+        depth as usize * self.world.lights().len() + li
+    }
+
+    /// The shading frame at `hit`, the nearest hit of `ray`.
+    #[inline]
+    fn shading(&self, ray: &Ray, hit: &Hit) -> Shading<'a> {
+        let s = self.world.surface(ray, hit);
+        let n = s.shading_normal;
+        Shading {
+            material: &self.world.materials()[s.material],
+            origin: offset_ray_origin(s.position, s.geometric_normal, s.position_error),
+            refl: ray.dir - n * (2.0 * ray.dir.dot(n)),
+            surface: s,
+        }
+    }
+
+    /// `color` (the lights' sum) plus the ambient term and, for a mirror below `max_depth`,
+    /// the reflected radiance.
+    #[inline]
+    fn ambient_and_mirror<C: Counter>(
+        &self,
+        sh: &Shading,
+        mut color: Color,
+        depth: u32,
+        tally: &mut Tally<C>,
+        occluders: Option<&mut Vec<u32>>,
+    ) -> Color {
+        let m = sh.material;
         if self.ambient != 0.0 {
             color += m.color * (self.ambient * m.kd);
         }
         if m.ks > 0.0 && depth < self.max_depth {
-            let dir = refl.normalize_or_zero();
+            let dir = sh.refl.normalize_or_zero();
             if dir != Vec3::ZERO {
-                let r = Ray::new(origin, dir);
+                let r = Ray::new(sh.origin, dir);
                 color += self.radiance(&r, depth + 1, tally, occluders) * m.ks;
             }
         }
         color
+    }
+
+    /// The colours of the pixels of the 2x2 block at `(x, y)`: lane `l` is pixel
+    /// `(x + l % 2, y + l / 2)`, traced when `active` has it; each is [`Whitted::pixel`]'s
+    /// colour for that pixel, bit for bit, traced as packets (see [`Whitted::trace_packet`]).
+    #[inline]
+    pub fn pixels_2x2<C: Counter>(
+        &self,
+        camera: &Camera,
+        (x, y): (u32, u32),
+        active: LaneMask,
+        samples: &[(Real, Real)],
+        tally: &mut Tally<C>,
+    ) -> [Color; LANES] {
+        let rays_at = |(dx, dy): (Real, Real)| -> [Ray; LANES] {
+            std::array::from_fn(|l| {
+                // An inactive lane repeats pixel (x, y): a valid ray that is never traced.
+                let on = active >> l & 1 != 0;
+                let (px, py) = if on {
+                    (x + l as u32 % 2, y + l as u32 / 2)
+                } else {
+                    (x, y)
+                };
+                camera.ray_at(px, py, dx, dy)
+            })
+        };
+        if let [offset] = samples {
+            return self.trace_packet(&rays_at(*offset), active, tally);
+        }
+        let mut sum = [Color::ZERO; LANES];
+        for &offset in samples {
+            let c = self.trace_packet(&rays_at(offset), active, tally);
+            for l in 0..LANES {
+                sum[l] += c[l];
+            }
+        }
+        sum.map(|c| c * (1.0 / samples.len() as f32))
+    }
+
+    /// [`Whitted::trace`] for the lanes of `active` (the others get black), as a packet: the
+    /// primary rays, then per light the shadow rays of the lanes it lights, go through the
+    /// accelerator together; mirror rays are traced one by one. Every lane's colour and the
+    /// ray and hit tallies are those of [`Whitted::trace`], bit for bit.
+    ///
+    /// The accelerator's work is not counted (a packet's traversal steps are not a ray's), so
+    /// renders that count work trace ray by ray.
+    pub fn trace_packet<C: Counter>(
+        &self,
+        rays: &[Ray; LANES],
+        active: LaneMask,
+        tally: &mut Tally<C>,
+    ) -> [Color; LANES] {
+        OCCLUDERS.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut occ) => {
+                occ.prepare(self.world, self.max_depth);
+                self.radiance_packet(rays, active, tally, Some(&mut occ.prims))
+            }
+            Err(_) => self.radiance_packet(rays, active, tally, None),
+        })
+    }
+
+    fn radiance_packet<C: Counter>(
+        &self,
+        rays: &[Ray; LANES],
+        active: LaneMask,
+        tally: &mut Tally<C>,
+        mut occluders: Option<&mut Vec<u32>>,
+    ) -> [Color; LANES] {
+        let w = self.world;
+        let hits = self
+            .accel
+            .nearest_packet(w, rays, &[Real::INFINITY; LANES], active);
+        let mut color = [Color::ZERO; LANES];
+        let mut shading: [Option<Shading>; LANES] = [None; LANES];
+        for l in 0..LANES {
+            if active >> l & 1 == 0 {
+                continue;
+            }
+            match count_hit(tally, 0, hits[l]) {
+                Some(hit) => shading[l] = Some(self.shading(&rays[l], &hit)),
+                None => color[l] = w.background(),
+            }
+        }
+        let mut shadow: [Ray; LANES] = *rays;
+        let mut t_max = [0.0; LANES];
+        let mut samples: [Option<LightSample>; LANES] = [None; LANES];
+        for (li, light) in w.lights().iter().enumerate() {
+            let mut trace: LaneMask = 0;
+            let mut cached: LaneMask = 0;
+            for l in 0..LANES {
+                samples[l] = shading[l].as_ref().and_then(|sh| sh.toward(light));
+                let Some(ls) = &samples[l] else {
+                    continue;
+                };
+                tally.rays.shadow += 1;
+                shadow[l] = ls.ray;
+                t_max[l] = ls.t_max;
+                let slot = occluders
+                    .as_deref()
+                    .map_or(NO_OCCLUDER, |c| c[self.slot(0, li)]);
+                if slot != NO_OCCLUDER && w.intersect(slot, &ls.ray, ls.t_max).is_some() {
+                    cached |= 1 << l;
+                } else {
+                    trace |= 1 << l;
+                }
+            }
+            let mut occluded = cached;
+            if trace != 0 {
+                let found = self.accel.occluder_packet(w, &shadow, &t_max, trace);
+                for (l, f) in found.iter().enumerate() {
+                    if let Some(p) = f {
+                        occluded |= 1 << l;
+                        if let Some(c) = occluders.as_deref_mut() {
+                            c[self.slot(0, li)] = *p;
+                        }
+                    }
+                }
+                if occluded == cached {
+                    // Every traced lane was unoccluded: the next packet starts without a guess.
+                    if let Some(c) = occluders.as_deref_mut() {
+                        c[self.slot(0, li)] = NO_OCCLUDER;
+                    }
+                }
+            }
+            for l in 0..LANES {
+                let (Some(sh), Some(ls)) = (&shading[l], &samples[l]) else {
+                    continue;
+                };
+                if occluded >> l & 1 != 0 {
+                    tally.hits.shadow += 1;
+                } else {
+                    color[l] += sh.lit(light, ls);
+                }
+            }
+        }
+        for l in 0..LANES {
+            if let Some(sh) = &shading[l] {
+                color[l] =
+                    self.ambient_and_mirror(sh, color[l], 0, tally, occluders.as_deref_mut());
+            }
+        }
+        color
+    }
+}
+
+/// Counts a ray at `depth` (0: primary) and its hit.
+#[inline]
+fn count_hit<C: Counter>(tally: &mut Tally<C>, depth: u32, hit: Option<Hit>) -> Option<Hit> {
+    if depth == 0 {
+        tally.rays.primary += 1;
+    } else {
+        tally.rays.reflection += 1;
+    }
+    if hit.is_some() {
+        if depth == 0 {
+            tally.hits.primary += 1;
+        } else {
+            tally.hits.reflection += 1;
+        }
+    }
+    hit
+}
+
+/// What shading needs at a hit, for every light and for the mirror ray.
+#[derive(Clone, Copy)]
+struct Shading<'a> {
+    surface: SurfacePoint,
+    material: &'a Material,
+    /// Where shadow and mirror rays start: the hit point moved off the surface.
+    origin: Vec3,
+    /// The view direction reflected about the shading normal (not normalised).
+    refl: Vec3,
+}
+
+/// A light as seen from a surface point: its direction `l`, the cosine `n·l`, and the shadow
+/// ray toward it, which ends at `t_max`.
+#[derive(Clone, Copy)]
+struct LightSample {
+    l: Vec3,
+    ndl: Real,
+    ray: Ray,
+    t_max: Real,
+}
+
+impl Shading<'_> {
+    /// The shadow ray toward `light`, or `None` when the light is behind the surface (or at
+    /// the point itself).
+    #[inline]
+    fn toward(&self, light: &PointLight) -> Option<LightSample> {
+        let s = &self.surface;
+        // Shading sees the light from the surface point itself; only the shadow ray starts at
+        // the offset origin (an offset can be large against a light that grazes the surface,
+        // and must not turn it away).
+        let l = (light.position - s.position).normalize_or_zero();
+        let ndl = s.shading_normal.dot(l);
+        // NaN or zero (a light at the point itself) is skipped too.
+        if ndl.is_nan() || ndl <= 0.0 {
+            return None;
+        }
+        let to_light = light.position - self.origin;
+        let dist = to_light.length();
+        if !(dist > 0.0) {
+            return None;
+        }
+        Some(LightSample {
+            l,
+            ndl,
+            ray: Ray::new(self.origin, to_light / dist),
+            t_max: dist * (1.0 - SHADOW_SHORTEN),
+        })
+    }
+
+    /// What an unoccluded `light` adds: `I (Kd C (n·L) + Ks max(0, R·L)^shine)`.
+    #[inline]
+    fn lit(&self, light: &PointLight, ls: &LightSample) -> Color {
+        let m = self.material;
+        // Geometry in the build's precision, colour in f32.
+        let diffuse = m.color * (m.kd * ls.ndl as f32);
+        let mut spec = 0.0;
+        if m.ks > 0.0 {
+            let rl = self.refl.dot(ls.l);
+            if rl > 0.0 {
+                spec = m.ks * (rl as f32).powf(m.shine);
+            }
+        }
+        light.intensity * (diffuse + Color::splat(spec))
     }
 }

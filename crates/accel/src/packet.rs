@@ -1,0 +1,460 @@
+//! Packets of [`LANES`] rays through a BSP or kd-tree: TA_rec^B (see [`super::traverse`]) for
+//! several rays at once, each lane with exactly the arithmetic of the single-ray walk.
+//!
+//! Coherent rays (a 2x2 block of primary rays, or their shadow rays toward one light) cross
+//! mostly the same cells. A packet fetches each node once and decides for all its lanes
+//! together, as in Wald, Slusallek, Benthin and Wagner, "Interactive Rendering with Coherent
+//! Ray Tracing" (Eurographics 2001), so the node loads and the hard-to-predict branches of the
+//! walk are paid once per packet; the lane arithmetic is written as short loops over arrays,
+//! which the compiler turns into SIMD.
+//!
+//! # Exactness
+//! A lane is active in a cell exactly when the single-ray walk of its ray reaches that cell:
+//! its entry and exit points come from the same operations (`RayFrame::classify`'s, and
+//! `point_on_plane`) along the same path from the root. Only the order of the cells can differ
+//! (the packet enters first the child that is nearer for most of its lanes), and with it the
+//! candidate a lane holds when a deferred cell is popped. A cell is skipped only when it begins
+//! beyond the candidate's distance plus the margin, which is sound whatever the order, and
+//! candidates are compared by `(t, primitive)`: each lane returns the single-ray answer, which
+//! is brute force's.
+
+use super::geo::{Hit, Lanes, Ray, Real};
+use super::traverse::{RayFrame, REL_TOL, STACK_SIZE};
+use super::tree::Tree;
+use super::PrimitiveSet;
+use std::cell::RefCell;
+
+/// Rays per packet.
+pub const LANES: usize = 4;
+
+/// A set of lanes, bit `l` for lane `l`.
+pub type LaneMask = geometry::lanes::Mask4;
+
+/// All lanes.
+pub const ALL_LANES: LaneMask = (1 << LANES) - 1;
+
+/// The lanes of `mask`, lowest first.
+#[inline(always)]
+fn lanes(mut mask: LaneMask) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let l = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            l
+        })
+    })
+}
+
+/// The number of lanes in `mask`, by table: `count_ones` is a dozen instructions on x86-64
+/// without POPCNT, which the baseline target lacks.
+#[inline(always)]
+fn lane_count(mask: LaneMask) -> u8 {
+    const COUNTS: [u8; 16] = [0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4];
+    COUNTS[(mask & ALL_LANES) as usize]
+}
+
+/// Per-lane points of the rays: `t` and the coordinates `p[axis]`, four lanes each.
+#[derive(Clone, Copy, Debug)]
+struct Points {
+    t: Lanes,
+    p: [Lanes; 3],
+}
+
+/// A deferred cell: the node, the lanes that enter it and their entry and exit points.
+#[derive(Clone, Copy, Debug)]
+struct Frame {
+    node: u32,
+    mask: LaneMask,
+    entry: Points,
+    exit: Points,
+}
+
+fn empty_frame() -> Frame {
+    let zero = Points {
+        t: Lanes::splat(0.0),
+        p: [Lanes::splat(0.0); 3],
+    };
+    Frame {
+        node: 0,
+        mask: 0,
+        entry: zero,
+        exit: zero,
+    }
+}
+
+/// Per-lane constants of the walk (each lane's `RayFrame`, four lanes at a time).
+struct PacketFrame {
+    origin: [Lanes; 3],
+    dir: [Lanes; 3],
+    inv_dir: [Lanes; 3],
+    tau: Lanes,
+    tau_t: Lanes,
+}
+
+impl PacketFrame {
+    fn new(frames: &[RayFrame; LANES]) -> Self {
+        let by_axis = |f: fn(&RayFrame) -> [Real; 3]| {
+            let v = frames.each_ref().map(f);
+            [0, 1, 2].map(|k| Lanes::from_array(v.map(|a| a[k])))
+        };
+        PacketFrame {
+            origin: by_axis(|f| f.origin),
+            dir: by_axis(|f| f.dir),
+            inv_dir: by_axis(|f| f.inv_dir),
+            tau: Lanes::from_array(frames.each_ref().map(|f| f.tau)),
+            tau_t: Lanes::from_array(frames.each_ref().map(|f| f.tau_t)),
+        }
+    }
+
+    /// Each lane's point at `t` on the plane `axis k = split` (`RayFrame::point_on_plane`).
+    #[inline(always)]
+    fn points_on_plane(&self, t: Lanes, k: usize, split: Real) -> Points {
+        let mut p = [0, 1, 2].map(|a| self.origin[a] + self.dir[a] * t);
+        p[k] = Lanes::splat(split);
+        Points { t, p }
+    }
+}
+
+/// Which lanes enter which child at an inner node (`RayFrame::classify`'s first part).
+struct Sides {
+    left: LaneMask,
+    right: LaneMask,
+    /// Lanes whose whole segment lies within `tau` of the plane (they enter both children
+    /// with their interval unchanged).
+    in_plane: LaneMask,
+    /// Lanes whose segment runs from left to right (entry coordinate below the exit's).
+    to_right: LaneMask,
+}
+
+#[inline(always)]
+fn sides(
+    pf: &PacketFrame,
+    k: usize,
+    split: Real,
+    mask: LaneMask,
+    entry: &Points,
+    exit: &Points,
+) -> Sides {
+    let (a, b) = (entry.p[k], exit.p[k]);
+    let s = Lanes::splat(split);
+    let (hi, lo) = (s + pf.tau, s - pf.tau);
+    Sides {
+        left: mask & (a.le(hi) | b.le(hi)),
+        right: mask & (a.ge(lo) | b.ge(lo)),
+        in_plane: (a - s).abs().le(pf.tau) & (b - s).abs().le(pf.tau),
+        to_right: a.lt(b),
+    }
+}
+
+/// The intervals of the crossing lanes in the two children, `RayFrame::classify`'s `Cross`
+/// case for every lane (other lanes keep `entry` and `exit`): `(left entry, left exit, right
+/// entry, right exit)`.
+#[inline(always)]
+fn crossings(
+    pf: &PacketFrame,
+    k: usize,
+    split: Real,
+    cross_to_right: LaneMask,
+    cross_to_left: LaneMask,
+    entry: &Points,
+    exit: &Points,
+) -> [Points; 4] {
+    let inv = pf.inv_dir[k];
+    let t = (Lanes::splat(split) - pf.origin[k]) * inv;
+    let err = Lanes::splat(REL_TOL) * t.abs() + pf.tau * inv.abs();
+    let near_points = pf.points_on_plane((t + err).min(exit.t), k, split);
+    let far_points = pf.points_on_plane((t - err).max(entry.t), k, split);
+    let pick = |m: LaneMask, yes: &Points, no: &Points| Points {
+        t: Lanes::select(m, yes.t, no.t),
+        p: [0, 1, 2].map(|q| Lanes::select(m, yes.p[q], no.p[q])),
+    };
+    [
+        pick(cross_to_left, &far_points, entry),
+        pick(cross_to_right, &near_points, exit),
+        pick(cross_to_right, &far_points, entry),
+        pick(cross_to_left, &near_points, exit),
+    ]
+}
+
+/// What a leaf does with the packet's lanes.
+trait PacketVisitor {
+    /// Visits the leaf's primitives for the lanes of `mask`; returns the lanes that are done.
+    fn visit<S: PrimitiveSet + ?Sized>(
+        &mut self,
+        prims: &S,
+        rays: &[Ray; LANES],
+        indices: &[u32],
+        mask: LaneMask,
+    ) -> LaneMask;
+
+    /// The lanes of `mask` for which a cell entered at `t_entry` may still matter.
+    fn wants(&self, t_entry: Lanes, pf: &PacketFrame, mask: LaneMask) -> LaneMask;
+}
+
+struct Nearest {
+    t_limit: [Real; LANES],
+    best: [Option<Hit>; LANES],
+}
+
+impl PacketVisitor for Nearest {
+    #[inline(always)]
+    fn visit<S: PrimitiveSet + ?Sized>(
+        &mut self,
+        prims: &S,
+        rays: &[Ray; LANES],
+        indices: &[u32],
+        mask: LaneMask,
+    ) -> LaneMask {
+        for l in lanes(mask) {
+            for &i in indices {
+                if let Some(h) = prims.intersect(i, &rays[l], self.t_limit[l]) {
+                    if self.best[l].is_none_or(|b| h.is_before(&b)) {
+                        self.t_limit[l] = h.t;
+                        self.best[l] = Some(h);
+                    }
+                }
+            }
+        }
+        0
+    }
+
+    #[inline(always)]
+    fn wants(&self, t_entry: Lanes, pf: &PacketFrame, mask: LaneMask) -> LaneMask {
+        // `t_entry <= b.t + RayFrame::margin(b.t)` for lanes with a candidate `b`.
+        let mut found = 0;
+        let t: [Real; LANES] = std::array::from_fn(|l| {
+            self.best[l].map_or(0.0, |b| {
+                found |= 1 << l;
+                b.t
+            })
+        });
+        let t = Lanes::from_array(t);
+        let limit = t + (Lanes::splat(REL_TOL) * t.abs() + pf.tau_t);
+        mask & (!found | t_entry.le(limit))
+    }
+}
+
+struct AnyHit {
+    t_max: [Real; LANES],
+    hit: [Option<u32>; LANES],
+}
+
+impl PacketVisitor for AnyHit {
+    #[inline(always)]
+    fn visit<S: PrimitiveSet + ?Sized>(
+        &mut self,
+        prims: &S,
+        rays: &[Ray; LANES],
+        indices: &[u32],
+        mask: LaneMask,
+    ) -> LaneMask {
+        let mut done = 0;
+        for l in lanes(mask) {
+            let t_max = self.t_max[l];
+            self.hit[l] = indices
+                .iter()
+                .copied()
+                .find(|&i| prims.intersect(i, &rays[l], t_max).is_some());
+            done |= (self.hit[l].is_some() as LaneMask) << l;
+        }
+        done
+    }
+
+    #[inline(always)]
+    fn wants(&self, _t_entry: Lanes, _pf: &PacketFrame, mask: LaneMask) -> LaneMask {
+        mask
+    }
+}
+
+thread_local! {
+    /// This thread's packet stack, reused by every packet (as the single-ray walk's).
+    static STACK: RefCell<[Frame; STACK_SIZE]> = RefCell::new([empty_frame(); STACK_SIZE]);
+}
+
+/// TA_rec^B over `tree` for the lanes of `active`, calling `visitor` on the leaves.
+fn walk<S, V>(
+    tree: &Tree,
+    prims: &S,
+    rays: &[Ray; LANES],
+    t_max: &[Real; LANES],
+    active: LaneMask,
+    visitor: &mut V,
+) where
+    S: PrimitiveSet + ?Sized,
+    V: PacketVisitor,
+{
+    let frames: [RayFrame; LANES] = std::array::from_fn(|l| RayFrame::new(tree, &rays[l]));
+    let mut points = [[0.0; LANES]; 8];
+    let mut mask = 0;
+    for l in lanes(active & ALL_LANES) {
+        if let Some((e, x)) = frames[l].root_interval(tree, t_max[l]) {
+            for (q, v) in [e.t, e.p[0], e.p[1], e.p[2], x.t, x.p[0], x.p[1], x.p[2]]
+                .into_iter()
+                .enumerate()
+            {
+                points[q][l] = v;
+            }
+            mask |= 1 << l;
+        }
+    }
+    if mask == 0 {
+        return;
+    }
+    let [et, ex, ey, ez, xt, xx, xy, xz] = points.map(Lanes::from_array);
+    let (entry, exit) = (
+        Points {
+            t: et,
+            p: [ex, ey, ez],
+        },
+        Points {
+            t: xt,
+            p: [xx, xy, xz],
+        },
+    );
+    let pf = PacketFrame::new(&frames);
+    let start = Frame {
+        node: 0,
+        mask,
+        entry,
+        exit,
+    };
+    STACK.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut stack) => walk_from(tree, prims, rays, &pf, start, visitor, &mut stack),
+        Err(_) => {
+            let mut stack = [empty_frame(); STACK_SIZE];
+            walk_from(tree, prims, rays, &pf, start, visitor, &mut stack)
+        }
+    });
+}
+
+#[inline(always)]
+fn walk_from<S, V>(
+    tree: &Tree,
+    prims: &S,
+    rays: &[Ray; LANES],
+    pf: &PacketFrame,
+    start: Frame,
+    visitor: &mut V,
+    stack: &mut [Frame; STACK_SIZE],
+) where
+    S: PrimitiveSet + ?Sized,
+    V: PacketVisitor,
+{
+    let nodes = &tree.nodes[..];
+    let Frame {
+        node: mut node_index,
+        mut mask,
+        mut entry,
+        mut exit,
+    } = start;
+    let mut done: LaneMask = 0;
+    let mut top = 0usize;
+    loop {
+        let node = nodes[node_index as usize];
+        if !node.is_leaf() {
+            let (k, split) = (node.axis(), node.split());
+            let s = sides(pf, k, split, mask, &entry, &exit);
+            let (left, right) = (node_index + 1, node.right_child());
+            match (s.left != 0, s.right != 0) {
+                // All lanes on one side: their intervals do not change.
+                (true, false) => (node_index, mask) = (left, s.left),
+                (false, true) => (node_index, mask) = (right, s.right),
+                (true, true) => {
+                    let cross = s.left & s.right & !s.in_plane;
+                    let (cross_to_right, cross_to_left) = (cross & s.to_right, cross & !s.to_right);
+                    // The child nearer for most crossing lanes first.
+                    let right_first = lane_count(cross_to_left) > lane_count(cross_to_right);
+                    let (near, far) = if right_first {
+                        ((right, s.right), (left, s.left))
+                    } else {
+                        ((left, s.left), (right, s.right))
+                    };
+                    if cross == 0 {
+                        stack[top] = Frame {
+                            node: far.0,
+                            mask: far.1,
+                            entry,
+                            exit,
+                        };
+                    } else {
+                        let [le, lx, re, rx] =
+                            crossings(pf, k, split, cross_to_right, cross_to_left, &entry, &exit);
+                        let ((ne, nx), (fe, fx)) = if right_first {
+                            ((re, rx), (le, lx))
+                        } else {
+                            ((le, lx), (re, rx))
+                        };
+                        stack[top] = Frame {
+                            node: far.0,
+                            mask: far.1,
+                            entry: fe,
+                            exit: fx,
+                        };
+                        (entry, exit) = (ne, nx);
+                    }
+                    top += 1;
+                    (node_index, mask) = near;
+                }
+                // Only NaN coordinates get here; such rays meet nothing.
+                (false, false) => mask = 0,
+            }
+            if mask != 0 {
+                continue;
+            }
+        } else {
+            let indices = &tree.prim_indices[node.leaf_range()];
+            if !indices.is_empty() {
+                done |= visitor.visit(prims, rays, indices, mask);
+            }
+        }
+        // Pop the next deferred cell that some lane still needs.
+        loop {
+            if top == 0 {
+                return;
+            }
+            top -= 1;
+            let f = &stack[top];
+            let m = visitor.wants(f.entry.t, pf, f.mask & !done);
+            if m != 0 {
+                (node_index, mask, entry, exit) = (f.node, m, f.entry, f.exit);
+                break;
+            }
+        }
+    }
+}
+
+impl Tree {
+    /// [`Tree::nearest`] for each lane of `active` (other lanes get `None`): `rays[l]` up to
+    /// `t_max[l]`, each answer the single ray's.
+    pub fn nearest_packet<S: PrimitiveSet + ?Sized>(
+        &self,
+        prims: &S,
+        rays: &[Ray; LANES],
+        t_max: &[Real; LANES],
+        active: LaneMask,
+    ) -> [Option<Hit>; LANES] {
+        let mut v = Nearest {
+            t_limit: *t_max,
+            best: [None; LANES],
+        };
+        walk(self, prims, rays, t_max, active, &mut v);
+        v.best
+    }
+
+    /// [`Tree::occluder`] for each lane of `active` (other lanes get `None`). Whether a lane
+    /// is occluded is the single ray's answer; which occluder is named may differ.
+    pub fn occluder_packet<S: PrimitiveSet + ?Sized>(
+        &self,
+        prims: &S,
+        rays: &[Ray; LANES],
+        t_max: &[Real; LANES],
+        active: LaneMask,
+    ) -> [Option<u32>; LANES] {
+        let mut v = AnyHit {
+            t_max: *t_max,
+            hit: [None; LANES],
+        };
+        walk(self, prims, rays, t_max, active, &mut v);
+        v.hit
+    }
+}

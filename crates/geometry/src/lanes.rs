@@ -1,0 +1,311 @@
+//! Four scalars at once, for ray packets: [`F32x4`] (SSE on x86-64) and [`F64x4`].
+//!
+//! Every operation gives, lane for lane, the value of the scalar operation it replaces (`+`,
+//! `-`, `*`, `f32::min`, `f32::max`, `f32::abs`, the comparisons), NaN included, so that a
+//! packet decides exactly as the single ray would. (Only the sign of a zero that `min` or `max`
+//! picks between `0.0` and `-0.0` may differ, which IEEE leaves open and no comparison sees.) Comparisons return a lane mask: bit `l` set
+//! when lane `l` compares true.
+
+/// Bit `l` set for each lane `l` of four.
+pub type Mask4 = u32;
+
+/// The operations a packet needs, for [`F32x4`] and [`F64x4`] alike.
+macro_rules! portable_lanes {
+    ($name:ident, $t:ty) => {
+        /// Four lanes, as an array: the portable form.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[repr(C, align(16))]
+        pub struct $name(pub [$t; 4]);
+
+        impl $name {
+            #[inline(always)]
+            pub fn splat(x: $t) -> Self {
+                $name([x; 4])
+            }
+            #[inline(always)]
+            pub fn from_array(a: [$t; 4]) -> Self {
+                $name(a)
+            }
+            #[inline(always)]
+            pub fn to_array(self) -> [$t; 4] {
+                self.0
+            }
+            #[inline(always)]
+            fn zip(self, o: Self, f: impl Fn($t, $t) -> $t) -> Self {
+                $name(std::array::from_fn(|l| f(self.0[l], o.0[l])))
+            }
+            #[inline(always)]
+            fn test(self, o: Self, f: impl Fn($t, $t) -> bool) -> Mask4 {
+                (0..4).fold(0, |m, l| m | (f(self.0[l], o.0[l]) as Mask4) << l)
+            }
+            /// `self[l].min(o[l])`.
+            #[inline(always)]
+            pub fn min(self, o: Self) -> Self {
+                self.zip(o, <$t>::min)
+            }
+            /// `self[l].max(o[l])`.
+            #[inline(always)]
+            pub fn max(self, o: Self) -> Self {
+                self.zip(o, <$t>::max)
+            }
+            #[inline(always)]
+            pub fn abs(self) -> Self {
+                $name(self.0.map(<$t>::abs))
+            }
+            #[inline(always)]
+            pub fn le(self, o: Self) -> Mask4 {
+                self.test(o, |a, b| a <= b)
+            }
+            #[inline(always)]
+            pub fn ge(self, o: Self) -> Mask4 {
+                self.test(o, |a, b| a >= b)
+            }
+            #[inline(always)]
+            pub fn lt(self, o: Self) -> Mask4 {
+                self.test(o, |a, b| a < b)
+            }
+            /// Lane `l` of `yes` where `mask` has bit `l`, else of `no`.
+            #[inline(always)]
+            pub fn select(mask: Mask4, yes: Self, no: Self) -> Self {
+                $name(std::array::from_fn(|l| {
+                    if mask >> l & 1 != 0 {
+                        yes.0[l]
+                    } else {
+                        no.0[l]
+                    }
+                }))
+            }
+        }
+
+        impl std::ops::Add for $name {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, o: Self) -> Self {
+                self.zip(o, |a, b| a + b)
+            }
+        }
+        impl std::ops::Sub for $name {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, o: Self) -> Self {
+                self.zip(o, |a, b| a - b)
+            }
+        }
+        impl std::ops::Mul for $name {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, o: Self) -> Self {
+                self.zip(o, |a, b| a * b)
+            }
+        }
+        impl std::ops::Div for $name {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, o: Self) -> Self {
+                self.zip(o, |a, b| a / b)
+            }
+        }
+    };
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+portable_lanes!(F32x4, f32);
+portable_lanes!(F64x4, f64);
+
+#[cfg(target_arch = "x86_64")]
+pub use sse::F32x4;
+
+/// [`F32x4`] in one SSE register. SSE2 is part of x86-64, so no feature detection, and its
+/// value intrinsics are safe to call.
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)] // SSE intrinsics are `unsafe fn`s; SSE2 is baseline on x86-64.
+mod sse {
+    use super::Mask4;
+    use std::arch::x86_64::*;
+
+    /// Four `f32` lanes in an SSE register.
+    #[derive(Clone, Copy, Debug)]
+    pub struct F32x4(__m128);
+
+    impl PartialEq for F32x4 {
+        fn eq(&self, o: &Self) -> bool {
+            self.to_array() == o.to_array()
+        }
+    }
+
+    // SAFETY (every `unsafe` block below): the intrinsics need SSE and SSE2, which every
+    // x86-64 processor has; none of them touches memory.
+
+    /// The lane mask `m` as a vector of all-ones / all-zeros lanes.
+    #[inline(always)]
+    fn lanes_of(m: Mask4) -> __m128 {
+        unsafe {
+            let bits = _mm_set_epi32(8, 4, 2, 1);
+            let v = _mm_and_si128(_mm_set1_epi32(m as i32), bits);
+            _mm_castsi128_ps(_mm_cmpeq_epi32(v, bits))
+        }
+    }
+
+    /// `if nan(b) { a } else { m }` per lane: the NaN rule of `f32::min` and `f32::max` on
+    /// top of `minps`/`maxps`, which answer their second operand when either is NaN.
+    #[inline(always)]
+    fn nan_takes_other(a: __m128, b: __m128, m: __m128) -> __m128 {
+        unsafe {
+            let b_nan = _mm_cmpunord_ps(b, b);
+            _mm_or_ps(_mm_and_ps(b_nan, a), _mm_andnot_ps(b_nan, m))
+        }
+    }
+
+    impl F32x4 {
+        #[inline(always)]
+        pub fn splat(x: f32) -> Self {
+            F32x4(unsafe { _mm_set1_ps(x) })
+        }
+        #[inline(always)]
+        pub fn from_array(a: [f32; 4]) -> Self {
+            F32x4(unsafe { _mm_set_ps(a[3], a[2], a[1], a[0]) })
+        }
+        #[inline(always)]
+        pub fn to_array(self) -> [f32; 4] {
+            let v = self.0;
+            unsafe {
+                [
+                    _mm_cvtss_f32(v),
+                    _mm_cvtss_f32(_mm_shuffle_ps::<0b01>(v, v)),
+                    _mm_cvtss_f32(_mm_shuffle_ps::<0b10>(v, v)),
+                    _mm_cvtss_f32(_mm_shuffle_ps::<0b11>(v, v)),
+                ]
+            }
+        }
+        /// `self[l].min(o[l])`.
+        #[inline(always)]
+        pub fn min(self, o: Self) -> Self {
+            F32x4(nan_takes_other(self.0, o.0, unsafe {
+                _mm_min_ps(self.0, o.0)
+            }))
+        }
+        /// `self[l].max(o[l])`.
+        #[inline(always)]
+        pub fn max(self, o: Self) -> Self {
+            F32x4(nan_takes_other(self.0, o.0, unsafe {
+                _mm_max_ps(self.0, o.0)
+            }))
+        }
+        #[inline(always)]
+        pub fn abs(self) -> Self {
+            F32x4(unsafe { _mm_and_ps(self.0, _mm_castsi128_ps(_mm_set1_epi32(i32::MAX))) })
+        }
+        #[inline(always)]
+        pub fn le(self, o: Self) -> Mask4 {
+            unsafe { _mm_movemask_ps(_mm_cmple_ps(self.0, o.0)) as Mask4 }
+        }
+        #[inline(always)]
+        pub fn ge(self, o: Self) -> Mask4 {
+            unsafe { _mm_movemask_ps(_mm_cmpge_ps(self.0, o.0)) as Mask4 }
+        }
+        #[inline(always)]
+        pub fn lt(self, o: Self) -> Mask4 {
+            unsafe { _mm_movemask_ps(_mm_cmplt_ps(self.0, o.0)) as Mask4 }
+        }
+        /// Lane `l` of `yes` where `mask` has bit `l`, else of `no`.
+        #[inline(always)]
+        pub fn select(mask: Mask4, yes: Self, no: Self) -> Self {
+            let m = lanes_of(mask);
+            F32x4(unsafe { _mm_or_ps(_mm_and_ps(m, yes.0), _mm_andnot_ps(m, no.0)) })
+        }
+    }
+
+    impl std::ops::Add for F32x4 {
+        type Output = Self;
+        #[inline(always)]
+        fn add(self, o: Self) -> Self {
+            F32x4(unsafe { _mm_add_ps(self.0, o.0) })
+        }
+    }
+    impl std::ops::Sub for F32x4 {
+        type Output = Self;
+        #[inline(always)]
+        fn sub(self, o: Self) -> Self {
+            F32x4(unsafe { _mm_sub_ps(self.0, o.0) })
+        }
+    }
+    impl std::ops::Mul for F32x4 {
+        type Output = Self;
+        #[inline(always)]
+        fn mul(self, o: Self) -> Self {
+            F32x4(unsafe { _mm_mul_ps(self.0, o.0) })
+        }
+    }
+    impl std::ops::Div for F32x4 {
+        type Output = Self;
+        #[inline(always)]
+        fn div(self, o: Self) -> Self {
+            F32x4(unsafe { _mm_div_ps(self.0, o.0) })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ODD: [f32; 8] = [
+        0.0,
+        -0.0,
+        1.5,
+        -2.25,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NAN,
+        1e-40,
+    ];
+
+    /// Every lane operation against its scalar, bit for bit, over pairs of awkward values.
+    #[test]
+    fn lanes_match_the_scalar_operations() {
+        for (i, &x) in ODD.iter().enumerate() {
+            let a = [x, ODD[(i + 1) % 8], ODD[(i + 3) % 8], ODD[(i + 5) % 8]];
+            for &y in &ODD {
+                let b = [y, ODD[(i + 2) % 8], ODD[(i + 4) % 8], ODD[(i + 7) % 8]];
+                let (va, vb) = (F32x4::from_array(a), F32x4::from_array(b));
+                let same = |v: F32x4, f: fn(f32, f32) -> f32| {
+                    let got = v.to_array().map(f32::to_bits);
+                    let want: [u32; 4] = std::array::from_fn(|l| f(a[l], b[l]).to_bits());
+                    // NaN payloads may differ; NaN-ness may not.
+                    for l in 0..4 {
+                        let (g, w) = (f32::from_bits(got[l]), f32::from_bits(want[l]));
+                        let zeros = g == 0.0 && w == 0.0;
+                        assert!(
+                            got[l] == want[l] || (g.is_nan() && w.is_nan()) || zeros,
+                            "{a:?} {b:?}"
+                        );
+                    }
+                };
+                same(va + vb, |p, q| p + q);
+                same(va - vb, |p, q| p - q);
+                same(va * vb, |p, q| p * q);
+                same(va / vb, |p, q| p / q);
+                same(va.min(vb), f32::min);
+                same(va.max(vb), f32::max);
+                same(va.abs(), |p, _| p.abs());
+                let mask = |f: fn(f32, f32) -> bool| {
+                    (0..4).fold(0, |m, l| m | (f(a[l], b[l]) as u32) << l)
+                };
+                assert_eq!(va.le(vb), mask(|p, q| p <= q));
+                assert_eq!(va.ge(vb), mask(|p, q| p >= q));
+                assert_eq!(va.lt(vb), mask(|p, q| p < q));
+                for m in 0..16 {
+                    let s = F32x4::select(m, va, vb).to_array();
+                    for l in 0..4 {
+                        let want = if m >> l & 1 != 0 { a[l] } else { b[l] };
+                        assert_eq!(s[l].to_bits(), want.to_bits());
+                    }
+                }
+            }
+        }
+        assert_eq!(
+            F64x4::splat(2.0).min(F64x4::splat(f64::NAN)).to_array(),
+            [2.0; 4]
+        );
+    }
+}
