@@ -18,7 +18,7 @@
 //! candidates are compared by `(t, primitive)`: each lane returns the single-ray answer, which
 //! is brute force's.
 
-use super::geo::{Hit, Lanes, Ray, Real};
+use super::geo::{Hit, Lanes, Ray, RayPacket, Real};
 use super::traverse::{RayFrame, REL_TOL, STACK_SIZE};
 use super::tree::Tree;
 use super::PrimitiveSet;
@@ -182,7 +182,7 @@ trait PacketVisitor {
     fn visit<S: PrimitiveSet + ?Sized>(
         &mut self,
         prims: &S,
-        rays: &[Ray; LANES],
+        packet: &RayPacket,
         indices: &[u32],
         mask: LaneMask,
     ) -> LaneMask;
@@ -201,13 +201,14 @@ impl PacketVisitor for Nearest {
     fn visit<S: PrimitiveSet + ?Sized>(
         &mut self,
         prims: &S,
-        rays: &[Ray; LANES],
+        packet: &RayPacket,
         indices: &[u32],
         mask: LaneMask,
     ) -> LaneMask {
-        for l in lanes(mask) {
-            for &i in indices {
-                if let Some(h) = prims.intersect(i, &rays[l], self.t_limit[l]) {
+        for &i in indices {
+            let hits = prims.intersect_packet(i, packet, &self.t_limit, mask);
+            for (l, h) in hits.into_iter().enumerate() {
+                if let Some(h) = h {
                     if self.best[l].is_none_or(|b| h.is_before(&b)) {
                         self.t_limit[l] = h.t;
                         self.best[l] = Some(h);
@@ -244,20 +245,24 @@ impl PacketVisitor for AnyHit {
     fn visit<S: PrimitiveSet + ?Sized>(
         &mut self,
         prims: &S,
-        rays: &[Ray; LANES],
+        packet: &RayPacket,
         indices: &[u32],
         mask: LaneMask,
     ) -> LaneMask {
-        let mut done = 0;
-        for l in lanes(mask) {
-            let t_max = self.t_max[l];
-            self.hit[l] = indices
-                .iter()
-                .copied()
-                .find(|&i| prims.intersect(i, &rays[l], t_max).is_some());
-            done |= (self.hit[l].is_some() as LaneMask) << l;
+        let mut open = mask;
+        for &i in indices {
+            let hits = prims.intersect_packet(i, packet, &self.t_max, open);
+            for (l, h) in hits.into_iter().enumerate() {
+                if h.is_some() {
+                    self.hit[l] = Some(i);
+                    open &= !(1 << l);
+                }
+            }
+            if open == 0 {
+                break;
+            }
         }
-        done
+        mask & !open
     }
 
     #[inline(always)]
@@ -318,11 +323,12 @@ fn walk<S, V>(
         entry,
         exit,
     };
+    let packet = RayPacket::new(rays, mask);
     STACK.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut stack) => walk_from(tree, prims, rays, &pf, start, visitor, &mut stack),
+        Ok(mut stack) => walk_from(tree, prims, &packet, &pf, start, visitor, &mut stack),
         Err(_) => {
             let mut stack = [empty_frame(); STACK_SIZE];
-            walk_from(tree, prims, rays, &pf, start, visitor, &mut stack)
+            walk_from(tree, prims, &packet, &pf, start, visitor, &mut stack)
         }
     });
 }
@@ -331,7 +337,7 @@ fn walk<S, V>(
 fn walk_from<S, V>(
     tree: &Tree,
     prims: &S,
-    rays: &[Ray; LANES],
+    packet: &RayPacket,
     pf: &PacketFrame,
     start: Frame,
     visitor: &mut V,
@@ -404,7 +410,7 @@ fn walk_from<S, V>(
         } else {
             let indices = &tree.prim_indices[node.leaf_range()];
             if !indices.is_empty() {
-                done |= visitor.visit(prims, rays, indices, mask);
+                done |= visitor.visit(prims, packet, indices, mask);
             }
         }
         // Pop the next deferred cell that some lane still needs.

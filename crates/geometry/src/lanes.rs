@@ -64,6 +64,10 @@ macro_rules! portable_lanes {
             pub fn lt(self, o: Self) -> Mask4 {
                 self.test(o, |a, b| a < b)
             }
+            #[inline(always)]
+            pub fn eq(self, o: Self) -> Mask4 {
+                self.test(o, |a, b| a == b)
+            }
             /// Lane `l` of `yes` where `mask` has bit `l`, else of `no`.
             #[inline(always)]
             pub fn select(mask: Mask4, yes: Self, no: Self) -> Self {
@@ -207,6 +211,10 @@ mod sse {
         pub fn lt(self, o: Self) -> Mask4 {
             unsafe { _mm_movemask_ps(_mm_cmplt_ps(self.0, o.0)) as Mask4 }
         }
+        #[inline(always)]
+        pub fn eq(self, o: Self) -> Mask4 {
+            unsafe { _mm_movemask_ps(_mm_cmpeq_ps(self.0, o.0)) as Mask4 }
+        }
         /// Lane `l` of `yes` where `mask` has bit `l`, else of `no`.
         #[inline(always)]
         pub fn select(mask: Mask4, yes: Self, no: Self) -> Self {
@@ -294,6 +302,7 @@ mod tests {
                 assert_eq!(va.le(vb), mask(|p, q| p <= q));
                 assert_eq!(va.ge(vb), mask(|p, q| p >= q));
                 assert_eq!(va.lt(vb), mask(|p, q| p < q));
+                assert_eq!(va.eq(vb), mask(|p, q| p == q));
                 for m in 0..16 {
                     let s = F32x4::select(m, va, vb).to_array();
                     for l in 0..4 {

@@ -76,7 +76,7 @@ macro_rules! geometry_in_precision {
         pub use aabb::Aabb;
         pub use hit::{Hit, PrimHit, Primitive};
         pub use offset::{offset_ray_origin, HIT_POINT_REL_ERROR};
-        pub use ray::Ray;
+        pub use ray::{Ray, RayPacket, ShearedLanes};
         pub use sphere::Sphere;
         pub use triangle::{clip_polygon_bounds, Triangle};
 

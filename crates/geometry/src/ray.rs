@@ -1,4 +1,5 @@
-use super::{Real, Vec3};
+use super::{Lanes, Real, Vec3};
+use crate::lanes::Mask4;
 
 /// A ray `origin + t * dir`, with the per-ray constants that the intersection tests share.
 ///
@@ -62,5 +63,47 @@ impl Ray {
     #[inline]
     pub fn at(&self, t: Real) -> Vec3 {
         self.origin + self.dir * t
+    }
+}
+
+/// Four rays traced together, with the lane constants of the watertight triangle test when
+/// the active rays share its axis permutation (as coherent rays do).
+#[derive(Clone, Copy, Debug)]
+pub struct RayPacket<'a> {
+    pub rays: &'a [Ray; 4],
+    /// `None` when two active rays permute the axes differently: then each is tested alone.
+    pub sheared: Option<ShearedLanes>,
+}
+
+/// The shared permutation `[kx, ky, kz]` and, per lane, the origin's permuted coordinates and
+/// the shear constants `sx, sy, sz` (see [`Ray`]).
+#[derive(Clone, Copy, Debug)]
+pub struct ShearedLanes {
+    pub k: [usize; 3],
+    pub origin: [Lanes; 3],
+    pub shear: [Lanes; 3],
+}
+
+impl<'a> RayPacket<'a> {
+    /// The packet of `rays`, of which the lanes of `active` are traced.
+    pub fn new(rays: &'a [Ray; 4], active: Mask4) -> Self {
+        let first = (active.trailing_zeros() as usize).min(3);
+        let k = [rays[first].kx, rays[first].ky, rays[first].kz];
+        let shared = (0..4)
+            .filter(|l| active >> l & 1 != 0)
+            .all(|l| [rays[l].kx, rays[l].ky, rays[l].kz] == k);
+        let sheared = shared.then(|| {
+            let o = rays.each_ref().map(|r| r.origin.to_array());
+            ShearedLanes {
+                k,
+                origin: k.map(|a| Lanes::from_array(o.map(|p| p[a]))),
+                shear: [
+                    Lanes::from_array(rays.each_ref().map(|r| r.sx)),
+                    Lanes::from_array(rays.each_ref().map(|r| r.sy)),
+                    Lanes::from_array(rays.each_ref().map(|r| r.sz)),
+                ],
+            }
+        });
+        RayPacket { rays, sheared }
     }
 }

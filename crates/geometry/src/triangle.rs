@@ -1,4 +1,5 @@
-use super::{Aabb, PrimHit, Primitive, Ray, Real, Vec3};
+use super::{Aabb, Lanes, PrimHit, Primitive, Ray, Real, ShearedLanes, Vec3};
+use crate::lanes::Mask4;
 
 /// A triangle given by its three vertices (36 bytes in f32).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -94,6 +95,54 @@ impl Triangle {
             u: v * inv_det,
             v: w * inv_det,
         })
+    }
+
+    /// [`Triangle::intersect_watertight`] for the lanes of `mask` at once, rays sharing one
+    /// axis permutation: the same operations lane by lane, so the same answers.
+    ///
+    /// Returns the lanes hit with `0 < t <= t_max` and their `(t, u, v)`, and the lanes this
+    /// test leaves to the single-ray one: those where an edge function is exactly zero (the
+    /// f64 recomputation and the edge-ownership rule).
+    #[inline]
+    pub fn intersect_packet(
+        &self,
+        p: &ShearedLanes,
+        t_max: Lanes,
+        mask: Mask4,
+    ) -> (Mask4, [Lanes; 3], Mask4) {
+        let [kx, ky, kz] = p.k;
+        let [sx, sy, sz] = p.shear;
+        // `(v - origin)[k]` per lane, then sheared: the scalar test's `a`, `b`, `c`.
+        let sheared = |q: Vec3| {
+            let q = q.to_array();
+            let rel = |k: usize, o: Lanes| Lanes::splat(q[k]) - o;
+            let (x, y, z) = (
+                rel(kx, p.origin[0]),
+                rel(ky, p.origin[1]),
+                rel(kz, p.origin[2]),
+            );
+            (x - sx * z, y - sy * z, z)
+        };
+        let (ax, ay, a_z) = sheared(self.v[0]);
+        let (bx, by, b_z) = sheared(self.v[1]);
+        let (cx, cy, c_z) = sheared(self.v[2]);
+        let u = cx * by - cy * bx;
+        let v = ax * cy - ay * cx;
+        let w = bx * ay - by * ax;
+        let zero = Lanes::splat(0.0);
+        let on_edge = mask & (u.eq(zero) | v.eq(zero) | w.eq(zero));
+        let negative = u.lt(zero) | v.lt(zero) | w.lt(zero);
+        let positive = zero.lt(u) | zero.lt(v) | zero.lt(w);
+        let det = u + v + w;
+        let inside = mask & !on_edge & !(negative & positive) & !det.eq(zero);
+        if inside == 0 {
+            return (0, [zero; 3], on_edge);
+        }
+        let t_scaled = u * (sz * a_z) + v * (sz * b_z) + w * (sz * c_z);
+        let inv_det = Lanes::splat(1.0) / det;
+        let t = t_scaled * inv_det;
+        let hit = inside & zero.lt(t) & t.le(t_max);
+        (hit, [t, v * inv_det, w * inv_det], on_edge)
     }
 
     /// Bounds of the triangle clipped to `cell` ("perfect splits", Wald & Havran 2006), rounded
@@ -329,7 +378,58 @@ mod tests {
         assert_eq!(checked, 4000);
     }
 
+    fn grid_or_free() -> impl Strategy<Value = f32> {
+        prop_oneof![(-4i32..=4).prop_map(|i| i as f32 * 0.5), -2.0f32..2.0]
+    }
+
     proptest! {
+        /// The four-lane test decides every lane it keeps as the single-ray test does, bit
+        /// for bit, and hands back only lanes on an edge; rays through vertices and edges
+        /// (grid coordinates) and from grid points are frequent.
+        #[test]
+        fn packet_test_equals_the_single_ray_test(
+            v in prop::array::uniform3(prop::array::uniform3(grid_or_free())),
+            o in prop::array::uniform4(prop::array::uniform3(grid_or_free())),
+            targets in prop::array::uniform4((0.0f32..1.0, 0.0f32..1.0)),
+            t_max in prop_oneof![Just(Real::INFINITY), 0.5f32..10.0],
+            mask in 0u32..16,
+        ) {
+            let t = Triangle::new(v[0].into(), v[1].into(), v[2].into());
+            let rays: [Ray; 4] = std::array::from_fn(|l| {
+                let (s, r) = targets[l];
+                // Points of the triangle's plane, inside and outside it, and on its edges.
+                let p = t.v[0] + (t.v[1] - t.v[0]) * (2.0 * s - 0.5) + (t.v[2] - t.v[0]) * r;
+                let origin = Vec3::from(o[l]) + Vec3::new(0.0, 0.0, 5.0);
+                let d = p - origin;
+                Ray::new(origin, if d.length() > 1e-3 { d } else { Vec3::Z })
+            });
+            let packet = crate::single::RayPacket::new(&rays, mask);
+            let Some(sheared) = packet.sheared else {
+                // Rays that permute differently are never tested together.
+                prop_assume!(false);
+                unreachable!()
+            };
+            let limits = [t_max, t_max * 0.5, t_max, t_max * 2.0];
+            let (hit, [ts, us, vs], on_edge) =
+                t.intersect_packet(&sheared, Lanes::from_array(limits), mask);
+            prop_assert_eq!(hit & !mask, 0);
+            prop_assert_eq!(on_edge & !mask, 0);
+            let (ts, us, vs) = (ts.to_array(), us.to_array(), vs.to_array());
+            for l in 0..4 {
+                if mask >> l & 1 == 0 || on_edge >> l & 1 != 0 {
+                    continue;
+                }
+                let want = t.intersect_watertight(&rays[l], limits[l]);
+                prop_assert_eq!(hit >> l & 1 != 0, want.is_some(), "lane {}", l);
+                if let Some(h) = want {
+                    prop_assert_eq!(
+                        (ts[l].to_bits(), us[l].to_bits(), vs[l].to_bits()),
+                        (h.t.to_bits(), h.u.to_bits(), h.v.to_bits())
+                    );
+                }
+            }
+        }
+
         #[test]
         fn watertight_two_triangles_of_a_quad(x in 0.001f32..0.999, o in prop::array::uniform3(-3.0f32..3.0)) {
             // Two triangles sharing the diagonal of a unit quad in z=0; every ray through a point

@@ -1,9 +1,9 @@
 //! The [`World`]: a scene's primitives flattened for tracing, with compact shading data.
 
-use super::acc::PrimitiveSet;
+use super::acc::{LaneMask, PrimitiveSet, LANES};
 use super::geo::{
-    vec3_from_f32, vec3_from_f64, Aabb, Hit, Primitive, Ray, Real, Sphere, Triangle, Vec3,
-    HIT_POINT_REL_ERROR,
+    vec3_from_f32, vec3_from_f64, Aabb, Hit, Lanes, PrimHit, Primitive, Ray, RayPacket, Real,
+    Sphere, Triangle, Vec3, HIT_POINT_REL_ERROR,
 };
 use crate::{light_intensity, Color, WorldError};
 use scene::{Material, Scene};
@@ -420,6 +420,51 @@ impl PrimitiveSet for World {
             None => self.spheres[i as usize - t].intersect(ray, t_max),
         };
         h.map(|h| Hit::new(i, h))
+    }
+
+    /// Triangles test the four lanes at once when the packet's rays share the watertight
+    /// test's axis permutation (lanes on an edge, and other packets, go one by one); spheres
+    /// test lane by lane.
+    #[inline]
+    fn intersect_packet(
+        &self,
+        i: u32,
+        packet: &RayPacket,
+        t_max: &[Real; LANES],
+        mask: LaneMask,
+    ) -> [Option<Hit>; LANES] {
+        let mut out = [None; LANES];
+        let single = match (self.triangles.get(i as usize), &packet.sheared) {
+            (Some(tri), Some(sheared)) => {
+                let (hit, [t, u, v], on_edge) =
+                    tri.intersect_packet(sheared, Lanes::from_array(*t_max), mask);
+                if hit != 0 {
+                    let (t, u, v) = (t.to_array(), u.to_array(), v.to_array());
+                    for l in 0..LANES {
+                        if hit >> l & 1 != 0 {
+                            out[l] = Some(Hit::new(
+                                i,
+                                PrimHit {
+                                    t: t[l],
+                                    u: u[l],
+                                    v: v[l],
+                                },
+                            ));
+                        }
+                    }
+                }
+                on_edge
+            }
+            _ => mask,
+        };
+        if single != 0 {
+            for (l, o) in out.iter_mut().enumerate() {
+                if single >> l & 1 != 0 {
+                    *o = self.intersect(i, &packet.rays[l], t_max[l]);
+                }
+            }
+        }
+        out
     }
 }
 
