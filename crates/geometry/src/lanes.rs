@@ -53,6 +53,15 @@ macro_rules! portable_lanes {
                 $name(self.0.map(<$t>::abs))
             }
             #[inline(always)]
+            pub fn sqrt(self) -> Self {
+                $name(self.0.map(<$t>::sqrt))
+            }
+            /// `self[l].copysign(sign[l])`.
+            #[inline(always)]
+            pub fn copysign(self, sign: Self) -> Self {
+                self.zip(sign, <$t>::copysign)
+            }
+            #[inline(always)]
             pub fn le(self, o: Self) -> Mask4 {
                 self.test(o, |a, b| a <= b)
             }
@@ -200,6 +209,21 @@ mod sse {
             F32x4(unsafe { _mm_and_ps(self.0, _mm_castsi128_ps(_mm_set1_epi32(i32::MAX))) })
         }
         #[inline(always)]
+        pub fn sqrt(self) -> Self {
+            F32x4(unsafe { _mm_sqrt_ps(self.0) })
+        }
+        /// `self[l].copysign(sign[l])`: the magnitude's bits with the sign's sign bit.
+        #[inline(always)]
+        pub fn copysign(self, sign: Self) -> Self {
+            unsafe {
+                let magnitude = _mm_castsi128_ps(_mm_set1_epi32(i32::MAX));
+                F32x4(_mm_or_ps(
+                    _mm_and_ps(magnitude, self.0),
+                    _mm_andnot_ps(magnitude, sign.0),
+                ))
+            }
+        }
+        #[inline(always)]
         pub fn le(self, o: Self) -> Mask4 {
             unsafe { _mm_movemask_ps(_mm_cmple_ps(self.0, o.0)) as Mask4 }
         }
@@ -296,6 +320,8 @@ mod tests {
                 same(va.min(vb), f32::min);
                 same(va.max(vb), f32::max);
                 same(va.abs(), |p, _| p.abs());
+                same(va.sqrt(), |p, _| p.sqrt());
+                same(va.copysign(vb), f32::copysign);
                 let mask = |f: fn(f32, f32) -> bool| {
                     (0..4).fold(0, |m, l| m | (f(a[l], b[l]) as u32) << l)
                 };

@@ -71,6 +71,9 @@ impl Ray {
 #[derive(Clone, Copy, Debug)]
 pub struct RayPacket<'a> {
     pub rays: &'a [Ray; 4],
+    /// The rays' origins and directions, per axis.
+    pub origin: [Lanes; 3],
+    pub dir: [Lanes; 3],
     /// `None` when two active rays permute the axes differently: then each is tested alone.
     pub sheared: Option<ShearedLanes>,
 }
@@ -92,18 +95,22 @@ impl<'a> RayPacket<'a> {
         let shared = (0..4)
             .filter(|l| active >> l & 1 != 0)
             .all(|l| [rays[l].kx, rays[l].ky, rays[l].kz] == k);
-        let sheared = shared.then(|| {
-            let o = rays.each_ref().map(|r| r.origin.to_array());
-            ShearedLanes {
-                k,
-                origin: k.map(|a| Lanes::from_array(o.map(|p| p[a]))),
-                shear: [
-                    Lanes::from_array(rays.each_ref().map(|r| r.sx)),
-                    Lanes::from_array(rays.each_ref().map(|r| r.sy)),
-                    Lanes::from_array(rays.each_ref().map(|r| r.sz)),
-                ],
-            }
+        let o = rays.each_ref().map(|r| r.origin.to_array());
+        let d = rays.each_ref().map(|r| r.dir.to_array());
+        let sheared = shared.then(|| ShearedLanes {
+            k,
+            origin: k.map(|a| Lanes::from_array(o.map(|p| p[a]))),
+            shear: [
+                Lanes::from_array(rays.each_ref().map(|r| r.sx)),
+                Lanes::from_array(rays.each_ref().map(|r| r.sy)),
+                Lanes::from_array(rays.each_ref().map(|r| r.sz)),
+            ],
         });
-        RayPacket { rays, sheared }
+        RayPacket {
+            rays,
+            origin: [0, 1, 2].map(|a| Lanes::from_array(o.map(|p| p[a]))),
+            dir: [0, 1, 2].map(|a| Lanes::from_array(d.map(|p| p[a]))),
+            sheared,
+        }
     }
 }

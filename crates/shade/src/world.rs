@@ -422,9 +422,9 @@ impl PrimitiveSet for World {
         h.map(|h| Hit::new(i, h))
     }
 
-    /// Triangles test the four lanes at once when the packet's rays share the watertight
-    /// test's axis permutation (lanes on an edge, and other packets, go one by one); spheres
-    /// test lane by lane.
+    /// Spheres test the four lanes at once, and so do triangles when the packet's rays share
+    /// the watertight test's axis permutation (lanes on an edge, and other packets, go one by
+    /// one).
     #[inline]
     fn intersect_packet(
         &self,
@@ -455,7 +455,27 @@ impl PrimitiveSet for World {
                 }
                 on_edge
             }
-            _ => mask,
+            (None, _) => {
+                let sphere = &self.spheres[i as usize - self.triangles.len()];
+                let (hit, t) = sphere.intersect_packet(packet, Lanes::from_array(*t_max), mask);
+                if hit != 0 {
+                    let t = t.to_array();
+                    for l in 0..LANES {
+                        if hit >> l & 1 != 0 {
+                            out[l] = Some(Hit::new(
+                                i,
+                                PrimHit {
+                                    t: t[l],
+                                    u: 0.0,
+                                    v: 0.0,
+                                },
+                            ));
+                        }
+                    }
+                }
+                0
+            }
+            (Some(_), None) => mask,
         };
         if single != 0 {
             for (l, o) in out.iter_mut().enumerate() {
