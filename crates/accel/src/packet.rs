@@ -19,7 +19,7 @@
 //! is brute force's.
 
 use super::geo::{Hit, Lanes, Ray, RayPacket, Real};
-use super::traverse::{RayFrame, REL_TOL, STACK_SIZE};
+use super::traverse::{REL_TOL, STACK_SIZE};
 use super::tree::Tree;
 use super::PrimitiveSet;
 use std::cell::RefCell;
@@ -32,18 +32,6 @@ pub type LaneMask = geometry::lanes::Mask4;
 
 /// All lanes.
 pub const ALL_LANES: LaneMask = (1 << LANES) - 1;
-
-/// The lanes of `mask`, lowest first.
-#[inline(always)]
-fn lanes(mut mask: LaneMask) -> impl Iterator<Item = usize> {
-    std::iter::from_fn(move || {
-        (mask != 0).then(|| {
-            let l = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            l
-        })
-    })
-}
 
 /// The number of lanes in `mask`, by table: `count_ones` is a dozen instructions on x86-64
 /// without POPCNT, which the baseline target lacks.
@@ -92,18 +80,60 @@ struct PacketFrame {
 }
 
 impl PacketFrame {
-    fn new(frames: &[RayFrame; LANES]) -> Self {
-        let by_axis = |f: fn(&RayFrame) -> [Real; 3]| {
-            let v = frames.each_ref().map(f);
-            [0, 1, 2].map(|k| Lanes::from_array(v.map(|a| a[k])))
-        };
+    /// `RayFrame::new` for every lane.
+    fn new(tree: &Tree, packet: &RayPacket) -> Self {
+        let inv_dir =
+            [0, 1, 2].map(|a| Lanes::from_array(packet.rays.each_ref().map(|r| r.inv_dir[a])));
+        // `Vec3::max_element` of the absolute values: `x.max(y.max(z))`.
+        let abs_max = |v: &[Lanes; 3]| v[0].abs().max(v[1].abs().max(v[2].abs()));
+        let tau = Lanes::splat(REL_TOL) * (abs_max(&packet.origin) + Lanes::splat(tree.scale));
         PacketFrame {
-            origin: by_axis(|f| f.origin),
-            dir: by_axis(|f| f.dir),
-            inv_dir: by_axis(|f| f.inv_dir),
-            tau: Lanes::from_array(frames.each_ref().map(|f| f.tau)),
-            tau_t: Lanes::from_array(frames.each_ref().map(|f| f.tau_t)),
+            origin: packet.origin,
+            dir: packet.dir,
+            inv_dir,
+            tau,
+            tau_t: tau / abs_max(&packet.dir),
         }
+    }
+
+    /// `RayFrame::root_interval` for the lanes of `active`: the lanes that meet the tree's
+    /// padded box, and their entry and exit points.
+    fn root_interval(
+        &self,
+        tree: &Tree,
+        t_max: &[Real; LANES],
+        active: LaneMask,
+    ) -> (LaneMask, Points, Points) {
+        let zero = Lanes::splat(0.0);
+        let t_max = Lanes::from_array(*t_max);
+        let limit = t_max + (Lanes::splat(REL_TOL) * t_max.abs() + self.tau_t);
+        let (lo, hi) = (tree.bounds.min.to_array(), tree.bounds.max.to_array());
+        // `Aabb::intersect_ray` over `[0, limit]`, NaN slab bounds included.
+        let (mut t0, mut t1) = (zero, limit);
+        let mut dead: LaneMask = 0;
+        for k in 0..3 {
+            let inv = self.inv_dir[k];
+            let a = (Lanes::splat(lo[k]) - self.tau - self.origin[k]) * inv;
+            let b = (Lanes::splat(hi[k]) + self.tau - self.origin[k]) * inv;
+            dead |= !a.eq(a) & !b.eq(b);
+            let forward = inv.ge(zero);
+            let (near, far) = (Lanes::select(forward, a, b), Lanes::select(forward, b, a));
+            t0 = Lanes::select(t0.lt(near), near, t0);
+            t1 = Lanes::select(far.lt(t1), far, t1);
+        }
+        let mask = if tree.nodes.is_empty() || tree.bounds.is_empty() {
+            0
+        } else {
+            active & ALL_LANES & !dead & t0.le(t1)
+        };
+        let at = |t: Lanes| [0, 1, 2].map(|a| self.origin[a] + self.dir[a] * t);
+        let from_origin = t0.eq(zero);
+        let entry = at(t0);
+        let entry = Points {
+            t: t0,
+            p: [0, 1, 2].map(|a| Lanes::select(from_origin, self.origin[a], entry[a])),
+        };
+        (mask, entry, Points { t: t1, p: at(t1) })
     }
 
     /// Each lane's point at `t` on the plane `axis k = split` (`RayFrame::point_on_plane`).
@@ -288,42 +318,24 @@ fn walk<S, V>(
     S: PrimitiveSet + ?Sized,
     V: PacketVisitor,
 {
-    let frames: [RayFrame; LANES] = std::array::from_fn(|l| RayFrame::new(tree, &rays[l]));
-    let mut points = [[0.0; LANES]; 8];
-    let mut mask = 0;
-    for l in lanes(active & ALL_LANES) {
-        if let Some((e, x)) = frames[l].root_interval(tree, t_max[l]) {
-            for (q, v) in [e.t, e.p[0], e.p[1], e.p[2], x.t, x.p[0], x.p[1], x.p[2]]
-                .into_iter()
-                .enumerate()
-            {
-                points[q][l] = v;
-            }
-            mask |= 1 << l;
-        }
-    }
+    let packet = RayPacket::new(rays, active & ALL_LANES);
+    let pf = PacketFrame::new(tree, &packet);
+    let (mask, entry, exit) = pf.root_interval(tree, t_max, active);
     if mask == 0 {
         return;
     }
-    let [et, ex, ey, ez, xt, xx, xy, xz] = points.map(Lanes::from_array);
-    let (entry, exit) = (
-        Points {
-            t: et,
-            p: [ex, ey, ez],
-        },
-        Points {
-            t: xt,
-            p: [xx, xy, xz],
-        },
-    );
-    let pf = PacketFrame::new(&frames);
+    // The permutation shared by the lanes that remain.
+    let packet = if mask == active & ALL_LANES {
+        packet
+    } else {
+        RayPacket::new(rays, mask)
+    };
     let start = Frame {
         node: 0,
         mask,
         entry,
         exit,
     };
-    let packet = RayPacket::new(rays, mask);
     STACK.with(|cell| match cell.try_borrow_mut() {
         Ok(mut stack) => walk_from(tree, prims, &packet, &pf, start, visitor, &mut stack),
         Err(_) => {

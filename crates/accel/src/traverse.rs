@@ -33,9 +33,9 @@ pub(super) const REL_TOL: Real = 8.0 * Real::EPSILON;
 /// A point of the ray: its distance and position (an array, so that the split axis indexes it
 /// directly).
 #[derive(Clone, Copy, Debug)]
-pub(super) struct RayPoint {
-    pub t: Real,
-    pub p: [Real; 3],
+struct RayPoint {
+    t: Real,
+    p: [Real; 3],
 }
 
 /// A deferred cell: the node and the ray's entry and exit points of it.
@@ -62,21 +62,21 @@ const EMPTY_FRAME: Frame = Frame {
 pub(super) const STACK_SIZE: usize = MAX_TREE_DEPTH as usize + 2;
 
 /// Per-ray constants of the traversal.
-pub(super) struct RayFrame<'a> {
+struct RayFrame<'a> {
     ray: &'a Ray,
     /// The ray's origin, direction and inverse direction as arrays (indexed by the split axis
     /// without the branches of a `Vec3` index).
-    pub origin: [Real; 3],
-    pub dir: [Real; 3],
-    pub inv_dir: [Real; 3],
+    origin: [Real; 3],
+    dir: [Real; 3],
+    inv_dir: [Real; 3],
     /// Absolute coordinate tolerance.
-    pub tau: Real,
+    tau: Real,
     /// `tau` in units of `t` along the ray's dominant axis.
-    pub tau_t: Real,
+    tau_t: Real,
 }
 
 impl<'a> RayFrame<'a> {
-    pub fn new(tree: &Tree, ray: &'a Ray) -> Self {
+    fn new(tree: &Tree, ray: &'a Ray) -> Self {
         let tau = REL_TOL * (ray.origin.abs().max_element() + tree.scale);
         let tau_t = tau / ray.dir.abs().max_element();
         RayFrame {
@@ -105,7 +105,7 @@ impl<'a> RayFrame<'a> {
     /// store that the next whole-point load cannot forward from (a store-forwarding stall, the
     /// traversal's hottest instruction in perf).
     #[inline(always)]
-    pub fn point_on_plane(&self, t: Real, k: usize, split: Real) -> RayPoint {
+    fn point_on_plane(&self, t: Real, k: usize, split: Real) -> RayPoint {
         let q = self.point(t);
         RayPoint {
             t,
@@ -114,7 +114,7 @@ impl<'a> RayFrame<'a> {
     }
 
     /// The ray's interval in the tree's (padded) box, clipped to `[0, t_max]`.
-    pub fn root_interval(&self, tree: &Tree, t_max: Real) -> Option<(RayPoint, RayPoint)> {
+    fn root_interval(&self, tree: &Tree, t_max: Real) -> Option<(RayPoint, RayPoint)> {
         if tree.nodes.is_empty() || tree.bounds.is_empty() {
             return None;
         }
@@ -136,7 +136,7 @@ impl<'a> RayFrame<'a> {
     /// How far beyond a candidate's distance a cell may begin and still hold a hit that the
     /// candidate does not beat (rounding of the primitive's `t` and of the cell's entry).
     #[inline(always)]
-    pub fn margin(&self, t: Real) -> Real {
+    fn margin(&self, t: Real) -> Real {
         REL_TOL * t.abs() + self.tau_t
     }
 
