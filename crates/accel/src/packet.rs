@@ -221,9 +221,33 @@ trait PacketVisitor {
     fn wants(&self, t_entry: Lanes, pf: &PacketFrame, mask: LaneMask) -> LaneMask;
 }
 
+/// The nearest hit per lane so far, four lanes at once.
 struct Nearest {
-    t_limit: [Real; LANES],
-    best: [Option<Hit>; LANES],
+    /// Lanes that have a candidate.
+    found: LaneMask,
+    /// `t_max` until a lane has a candidate, then the candidate's `t`.
+    t_limit: Lanes,
+    prim: [u32; LANES],
+    u: Lanes,
+    v: Lanes,
+}
+
+impl Nearest {
+    fn hits(&self) -> [Option<Hit>; LANES] {
+        let (t, u, v) = (
+            self.t_limit.to_array(),
+            self.u.to_array(),
+            self.v.to_array(),
+        );
+        std::array::from_fn(|l| {
+            (self.found >> l & 1 != 0).then(|| Hit {
+                t: t[l],
+                prim: self.prim[l],
+                u: u[l],
+                v: v[l],
+            })
+        })
+    }
 }
 
 impl PacketVisitor for Nearest {
@@ -236,15 +260,30 @@ impl PacketVisitor for Nearest {
         mask: LaneMask,
     ) -> LaneMask {
         for &i in indices {
-            let hits = prims.intersect_packet(i, packet, &self.t_limit, mask);
-            for (l, h) in hits.into_iter().enumerate() {
-                if let Some(h) = h {
-                    if self.best[l].is_none_or(|b| h.is_before(&b)) {
-                        self.t_limit[l] = h.t;
-                        self.best[l] = Some(h);
-                    }
+            let h = prims.intersect_packet(i, packet, self.t_limit, mask);
+            if h.mask == 0 {
+                continue;
+            }
+            // `Hit::is_before` per lane: nearer, or as near with a lower index; any hit
+            // beats no candidate.
+            let mut lower = 0;
+            for (l, &p) in self.prim.iter().enumerate() {
+                lower |= ((i < p) as LaneMask) << l;
+            }
+            let tie = h.t.eq(self.t_limit) & lower;
+            let better = h.mask & (!self.found | h.t.lt(self.t_limit) | tie);
+            if better == 0 {
+                continue;
+            }
+            self.t_limit = Lanes::select(better, h.t, self.t_limit);
+            self.u = Lanes::select(better, h.u, self.u);
+            self.v = Lanes::select(better, h.v, self.v);
+            for (l, p) in self.prim.iter_mut().enumerate() {
+                if better >> l & 1 != 0 {
+                    *p = i;
                 }
             }
+            self.found |= better;
         }
         0
     }
@@ -252,21 +291,14 @@ impl PacketVisitor for Nearest {
     #[inline(always)]
     fn wants(&self, t_entry: Lanes, pf: &PacketFrame, mask: LaneMask) -> LaneMask {
         // `t_entry <= b.t + RayFrame::margin(b.t)` for lanes with a candidate `b`.
-        let mut found = 0;
-        let t: [Real; LANES] = std::array::from_fn(|l| {
-            self.best[l].map_or(0.0, |b| {
-                found |= 1 << l;
-                b.t
-            })
-        });
-        let t = Lanes::from_array(t);
+        let t = self.t_limit;
         let limit = t + (Lanes::splat(REL_TOL) * t.abs() + pf.tau_t);
-        mask & (!found | t_entry.le(limit))
+        mask & (!self.found | t_entry.le(limit))
     }
 }
 
 struct AnyHit {
-    t_max: [Real; LANES],
+    t_max: Lanes,
     hit: [Option<u32>; LANES],
 }
 
@@ -281,15 +313,17 @@ impl PacketVisitor for AnyHit {
     ) -> LaneMask {
         let mut open = mask;
         for &i in indices {
-            let hits = prims.intersect_packet(i, packet, &self.t_max, open);
-            for (l, h) in hits.into_iter().enumerate() {
-                if h.is_some() {
-                    self.hit[l] = Some(i);
-                    open &= !(1 << l);
+            let h = prims.intersect_packet(i, packet, self.t_max, open);
+            if h.mask != 0 {
+                for (l, hit) in self.hit.iter_mut().enumerate() {
+                    if h.mask >> l & 1 != 0 {
+                        *hit = Some(i);
+                    }
                 }
-            }
-            if open == 0 {
-                break;
+                open &= !h.mask;
+                if open == 0 {
+                    break;
+                }
             }
         }
         mask & !open
@@ -451,12 +485,16 @@ impl Tree {
         t_max: &[Real; LANES],
         active: LaneMask,
     ) -> [Option<Hit>; LANES] {
+        let zero = Lanes::splat(0.0);
         let mut v = Nearest {
-            t_limit: *t_max,
-            best: [None; LANES],
+            found: 0,
+            t_limit: Lanes::from_array(*t_max),
+            prim: [0; LANES],
+            u: zero,
+            v: zero,
         };
         walk(self, prims, rays, t_max, active, &mut v);
-        v.best
+        v.hits()
     }
 
     /// [`Tree::occluder`] for each lane of `active` (other lanes get `None`). Whether a lane
@@ -469,7 +507,7 @@ impl Tree {
         active: LaneMask,
     ) -> [Option<u32>; LANES] {
         let mut v = AnyHit {
-            t_max: *t_max,
+            t_max: Lanes::from_array(*t_max),
             hit: [None; LANES],
         };
         walk(self, prims, rays, t_max, active, &mut v);

@@ -1,4 +1,4 @@
-use super::geo::{Aabb, Hit, Primitive, Ray, RayPacket, Real};
+use super::geo::{Aabb, Hit, Lanes, PacketHits, PrimHit, Primitive, Ray, RayPacket, Real};
 use super::LaneMask;
 
 /// The primitives an accelerator is built over, addressed by index.
@@ -22,21 +22,27 @@ pub trait PrimitiveSet: Sync {
     /// The nearest intersection of primitive `i` with `0 < t <= t_max`.
     fn intersect(&self, i: u32, ray: &Ray, t_max: Real) -> Option<Hit>;
 
-    /// [`PrimitiveSet::intersect`] for the lanes of `mask` in a packet (others get `None`),
+    /// [`PrimitiveSet::intersect`] for the lanes of `mask` in a packet (lanes `t_max[l]`),
     /// each lane's answer the single ray's; a set may test the lanes together.
     #[inline]
     fn intersect_packet(
         &self,
         i: u32,
         packet: &RayPacket,
-        t_max: &[Real; 4],
+        t_max: Lanes,
         mask: LaneMask,
-    ) -> [Option<Hit>; 4] {
-        std::array::from_fn(|l| {
+    ) -> PacketHits {
+        let t_max = t_max.to_array();
+        PacketHits::from_lanes(std::array::from_fn(|l| {
             (mask >> l & 1 != 0)
                 .then(|| self.intersect(i, &packet.rays[l], t_max[l]))
                 .flatten()
-        })
+                .map(|h| PrimHit {
+                    t: h.t,
+                    u: h.u,
+                    v: h.v,
+                })
+        }))
     }
 }
 

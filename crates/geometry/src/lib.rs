@@ -74,7 +74,7 @@ macro_rules! geometry_in_precision {
         mod triangle;
 
         pub use aabb::Aabb;
-        pub use hit::{Hit, PrimHit, Primitive};
+        pub use hit::{Hit, PacketHits, PrimHit, Primitive};
         pub use offset::{offset_ray_origin, HIT_POINT_REL_ERROR};
         pub use ray::{Ray, RayPacket, ShearedLanes};
         pub use sphere::Sphere;

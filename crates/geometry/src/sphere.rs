@@ -1,4 +1,4 @@
-use super::{Aabb, Lanes, PrimHit, Primitive, Ray, RayPacket, Real, Vec3};
+use super::{Aabb, Lanes, PacketHits, PrimHit, Primitive, Ray, RayPacket, Real, Vec3};
 use crate::lanes::Mask4;
 
 /// An analytic sphere (16 bytes in f32).
@@ -62,10 +62,9 @@ impl Sphere {
 
 impl Sphere {
     /// [`Sphere::intersect_precise`] for the lanes of `mask` at once: the same operations
-    /// lane by lane, so the same answers. Returns the lanes hit with `0 < t <= t_max` and
-    /// their `t`.
+    /// lane by lane, so the same answers: the hits with `0 < t <= t_max`.
     #[inline]
-    pub fn intersect_packet(&self, p: &RayPacket, t_max: Lanes, mask: Mask4) -> (Mask4, Lanes) {
+    pub fn intersect_packet(&self, p: &RayPacket, t_max: Lanes, mask: Mask4) -> PacketHits {
         let c3 = self.center.to_array();
         let f: [Lanes; 3] = std::array::from_fn(|a| p.origin[a] - Lanes::splat(c3[a]));
         let d = &p.dir;
@@ -78,7 +77,7 @@ impl Sphere {
         // The common miss (origin outside, closest approach not ahead), as the scalar test.
         let mut open = mask & !(zero.lt(c) & b.le(zero));
         if open == 0 {
-            return (0, zero);
+            return PacketHits::none();
         }
         let a = dot(d, d);
         let s = b / a;
@@ -86,7 +85,7 @@ impl Sphere {
         let disc = r2 - dot(&l, &l);
         open &= disc.ge(zero);
         if open == 0 {
-            return (0, zero);
+            return PacketHits::none();
         }
         let q = b + (a * disc).sqrt().copysign(b);
         let (x, y) = (c / q, q / a);
@@ -96,7 +95,12 @@ impl Sphere {
         let tangent = q.eq(zero);
         let (t0, t1) = (Lanes::select(tangent, s, t0), Lanes::select(tangent, s, t1));
         let t = Lanes::select(zero.lt(t0), t0, t1);
-        (open & zero.lt(t) & t.le(t_max), t)
+        PacketHits {
+            mask: open & zero.lt(t) & t.le(t_max),
+            t,
+            u: zero,
+            v: zero,
+        }
     }
 }
 
@@ -203,7 +207,8 @@ mod tests {
             });
             let packet = crate::single::RayPacket::new(&rays, mask);
             let limits = [t_max, t_max * 0.5, t_max, t_max * 2.0];
-            let (hit, t) = s.intersect_packet(&packet, Lanes::from_array(limits), mask);
+            let hits = s.intersect_packet(&packet, Lanes::from_array(limits), mask);
+            let (hit, t) = (hits.mask, hits.t);
             prop_assert_eq!(hit & !mask, 0);
             let t = t.to_array();
             for l in 0..4 {

@@ -1,4 +1,4 @@
-use super::{Aabb, Lanes, PrimHit, Primitive, Ray, Real, ShearedLanes, Vec3};
+use super::{Aabb, Lanes, PacketHits, PrimHit, Primitive, Ray, Real, ShearedLanes, Vec3};
 use crate::lanes::Mask4;
 
 /// A triangle given by its three vertices (36 bytes in f32).
@@ -100,16 +100,16 @@ impl Triangle {
     /// [`Triangle::intersect_watertight`] for the lanes of `mask` at once, rays sharing one
     /// axis permutation: the same operations lane by lane, so the same answers.
     ///
-    /// Returns the lanes hit with `0 < t <= t_max` and their `(t, u, v)`, and the lanes this
-    /// test leaves to the single-ray one: those where an edge function is exactly zero (the
-    /// f64 recomputation and the edge-ownership rule).
+    /// Returns the hits with `0 < t <= t_max`, and the lanes this test leaves to the
+    /// single-ray one: those where an edge function is exactly zero (the f64 recomputation and
+    /// the edge-ownership rule).
     #[inline]
     pub fn intersect_packet(
         &self,
         p: &ShearedLanes,
         t_max: Lanes,
         mask: Mask4,
-    ) -> (Mask4, [Lanes; 3], Mask4) {
+    ) -> (PacketHits, Mask4) {
         let [kx, ky, kz] = p.k;
         let [sx, sy, sz] = p.shear;
         // `(v - origin)[k]` per lane, then sheared: the scalar test's `a`, `b`, `c`.
@@ -136,13 +136,18 @@ impl Triangle {
         let det = u + v + w;
         let inside = mask & !on_edge & !(negative & positive) & !det.eq(zero);
         if inside == 0 {
-            return (0, [zero; 3], on_edge);
+            return (PacketHits::none(), on_edge);
         }
         let t_scaled = u * (sz * a_z) + v * (sz * b_z) + w * (sz * c_z);
         let inv_det = Lanes::splat(1.0) / det;
         let t = t_scaled * inv_det;
-        let hit = inside & zero.lt(t) & t.le(t_max);
-        (hit, [t, v * inv_det, w * inv_det], on_edge)
+        let hits = PacketHits {
+            mask: inside & zero.lt(t) & t.le(t_max),
+            t,
+            u: v * inv_det,
+            v: w * inv_det,
+        };
+        (hits, on_edge)
     }
 
     /// Bounds of the triangle clipped to `cell` ("perfect splits", Wald & Havran 2006), rounded
@@ -410,8 +415,8 @@ mod tests {
                 unreachable!()
             };
             let limits = [t_max, t_max * 0.5, t_max, t_max * 2.0];
-            let (hit, [ts, us, vs], on_edge) =
-                t.intersect_packet(&sheared, Lanes::from_array(limits), mask);
+            let (hits, on_edge) = t.intersect_packet(&sheared, Lanes::from_array(limits), mask);
+            let (hit, ts, us, vs) = (hits.mask, hits.t, hits.u, hits.v);
             prop_assert_eq!(hit & !mask, 0);
             prop_assert_eq!(on_edge & !mask, 0);
             let (ts, us, vs) = (ts.to_array(), us.to_array(), vs.to_array());

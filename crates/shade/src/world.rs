@@ -1,8 +1,8 @@
 //! The [`World`]: a scene's primitives flattened for tracing, with compact shading data.
 
-use super::acc::{LaneMask, PrimitiveSet, LANES};
+use super::acc::{LaneMask, PrimitiveSet};
 use super::geo::{
-    vec3_from_f32, vec3_from_f64, Aabb, Hit, Lanes, PrimHit, Primitive, Ray, RayPacket, Real,
+    vec3_from_f32, vec3_from_f64, Aabb, Hit, Lanes, PacketHits, Primitive, Ray, RayPacket, Real,
     Sphere, Triangle, Vec3, HIT_POINT_REL_ERROR,
 };
 use crate::{light_intensity, Color, WorldError};
@@ -430,61 +430,34 @@ impl PrimitiveSet for World {
         &self,
         i: u32,
         packet: &RayPacket,
-        t_max: &[Real; LANES],
+        t_max: Lanes,
         mask: LaneMask,
-    ) -> [Option<Hit>; LANES] {
-        let mut out = [None; LANES];
-        let single = match (self.triangles.get(i as usize), &packet.sheared) {
+    ) -> PacketHits {
+        let one_by_one = |lanes: LaneMask| {
+            let t_max = t_max.to_array();
+            PacketHits::from_lanes(std::array::from_fn(|l| {
+                (lanes >> l & 1 != 0)
+                    .then(|| {
+                        self.triangles[i as usize].intersect_watertight(&packet.rays[l], t_max[l])
+                    })
+                    .flatten()
+            }))
+        };
+        match (self.triangles.get(i as usize), &packet.sheared) {
             (Some(tri), Some(sheared)) => {
-                let (hit, [t, u, v], on_edge) =
-                    tri.intersect_packet(sheared, Lanes::from_array(*t_max), mask);
-                if hit != 0 {
-                    let (t, u, v) = (t.to_array(), u.to_array(), v.to_array());
-                    for l in 0..LANES {
-                        if hit >> l & 1 != 0 {
-                            out[l] = Some(Hit::new(
-                                i,
-                                PrimHit {
-                                    t: t[l],
-                                    u: u[l],
-                                    v: v[l],
-                                },
-                            ));
-                        }
-                    }
+                let (hits, on_edge) = tri.intersect_packet(sheared, t_max, mask);
+                if on_edge == 0 {
+                    hits
+                } else {
+                    hits.merge(on_edge, one_by_one(on_edge))
                 }
-                on_edge
             }
+            (Some(_), None) => one_by_one(mask),
             (None, _) => {
                 let sphere = &self.spheres[i as usize - self.triangles.len()];
-                let (hit, t) = sphere.intersect_packet(packet, Lanes::from_array(*t_max), mask);
-                if hit != 0 {
-                    let t = t.to_array();
-                    for l in 0..LANES {
-                        if hit >> l & 1 != 0 {
-                            out[l] = Some(Hit::new(
-                                i,
-                                PrimHit {
-                                    t: t[l],
-                                    u: 0.0,
-                                    v: 0.0,
-                                },
-                            ));
-                        }
-                    }
-                }
-                0
-            }
-            (Some(_), None) => mask,
-        };
-        if single != 0 {
-            for (l, o) in out.iter_mut().enumerate() {
-                if single >> l & 1 != 0 {
-                    *o = self.intersect(i, &packet.rays[l], t_max[l]);
-                }
+                sphere.intersect_packet(packet, t_max, mask)
             }
         }
-        out
     }
 }
 
