@@ -3,7 +3,9 @@
 //! This crate owns the numeric core of sahara: the scalar and vector types ([`Real`], [`Vec3`]),
 //! [`Ray`], [`Aabb`], the two primitives ([`Triangle`], [`Sphere`]), the small `Copy` hit records
 //! and the [`Primitive`] trait (bounds, bounds clipped to a box, intersection) through which the
-//! acceleration structures see primitives.
+//! acceleration structures see primitives; and, for ray packets, four scalars at once
+//! ([`lanes`]), [`RayPacket`] and the four-ray triangle and sphere tests, which answer every
+//! lane exactly as the single-ray tests do.
 //!
 //! # Two precisions, one source
 //! Every type exists in single precision ([`single`], re-exported at the crate root: the

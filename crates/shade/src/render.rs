@@ -14,8 +14,10 @@ use std::sync::Mutex;
 /// parallel over square tiles on the current rayon pool.
 ///
 /// Each tile is traced into a stack buffer and copied into the film; no heap allocation happens
-/// per ray. Per-tile [`RenderStats`] are summed at the end. `accel` must have been built over
-/// `world`.
+/// per ray. Without work counting, 2x2 blocks of pixels are traced as ray packets
+/// ([`Whitted::pixels_2x2`]); counting traces ray by ray (N_TS and N_IT are per-ray figures).
+/// Both make the same image and the same ray and hit counts. Per-tile [`RenderStats`] are
+/// summed at the end. `accel` must have been built over `world`.
 pub fn render(
     world: &World,
     accel: &Accel,

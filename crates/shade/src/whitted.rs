@@ -84,7 +84,7 @@ impl<'a> Whitted<'a> {
     /// `max_depth` bounces were taken, `Ks` times the radiance along `R`. A miss is the
     /// background colour.
     ///
-    /// Shadow rays first test the light's last occluder on this thread (see [`Occluders`]),
+    /// Shadow rays first test the light's last occluder on this thread (see `Occluders`),
     /// except when the counter counts work: traversal steps and intersection tests measure the
     /// accelerator, and must not depend on which pixels a thread traced before. (A counter that
     /// counts is one with state; [`accel::NoCount`] has none.)
