@@ -4,9 +4,12 @@
 //! split planes.
 
 use accel::{
-    Accel, AccelKind, AccelParams, BspParams, KdBuild, KdParams, PrimitiveSet, ALL_LANES, LANES,
+    Accel, AccelKind, AccelParams, BspParams, KdBuild, KdParams, LaneMask, PrimitiveSet, ALL_LANES,
+    LANES,
 };
-use geometry::{Aabb, Hit, Primitive, Ray, Real, Sphere, Triangle, Vec3};
+use geometry::{
+    Aabb, Hit, Lanes, PacketHits, Primitive, Ray, RayPacket, Real, Sphere, Triangle, Vec3,
+};
 use proptest::prelude::*;
 
 /// Triangles first, then spheres: the layout the shading crate uses.
@@ -38,6 +41,34 @@ impl PrimitiveSet for Mixed {
             None => self.spheres[i as usize - self.tris.len()].intersect(ray, t_max),
         };
         h.map(|h| Hit::new(i, h))
+    }
+    /// The four-lane primitive tests, as the shading crate's world uses them, so that packets
+    /// are checked with them inside the trees.
+    fn intersect_packet(
+        &self,
+        i: u32,
+        packet: &RayPacket,
+        t_max: Lanes,
+        mask: LaneMask,
+    ) -> PacketHits {
+        let one_by_one = |lanes: LaneMask| {
+            let t_max = t_max.to_array();
+            PacketHits::from_lanes(std::array::from_fn(|l| {
+                (lanes >> l & 1 != 0)
+                    .then(|| self.tris[i as usize].intersect(&packet.rays[l], t_max[l]))
+                    .flatten()
+            }))
+        };
+        match (self.tris.get(i as usize), &packet.sheared) {
+            (Some(t), Some(sheared)) => {
+                let (hits, on_edge) = t.intersect_packet(sheared, t_max, mask);
+                hits.merge(on_edge, one_by_one(on_edge))
+            }
+            (Some(_), None) => one_by_one(mask),
+            (None, _) => {
+                self.spheres[i as usize - self.tris.len()].intersect_packet(packet, t_max, mask)
+            }
+        }
     }
 }
 
@@ -361,4 +392,62 @@ fn all_primitives_in_one_plane_and_at_one_point() {
             );
         }
     }
+}
+
+/// Packet traversal in double precision (the portable four-lane type) against f64 brute force,
+/// on touching spheres and a grid of triangles with rays through shared edges and vertices.
+/// (The f64 four-lane primitive tests are checked through the world in `tests/`.)
+#[test]
+fn double_precision_packets_match_brute_force() {
+    use accel::double::{Accel, PrimitiveSet};
+    use geometry::double::{Ray, Sphere, Triangle, Vec3};
+    let mut tris = Vec::new();
+    for i in 0..6 {
+        for j in 0..6 {
+            let p = Vec3::new(i as f64, j as f64, 0.0);
+            tris.push(Triangle::new(p, p + Vec3::X, p + Vec3::new(1.0, 1.0, 0.0)));
+            tris.push(Triangle::new(p, p + Vec3::new(1.0, 1.0, 0.0), p + Vec3::Y));
+        }
+    }
+    let spheres: Vec<Sphere> = (0..5)
+        .map(|i| Sphere::new(Vec3::new(0.5 + i as f64, 3.0, 1.0), 0.5))
+        .collect();
+    let (tri_accels, sphere_accels): (Vec<_>, Vec<_>) = [AccelKind::Bsp, AccelKind::Kd]
+        .into_iter()
+        .map(|k| (Accel::build(k, &tris), Accel::build(k, &spheres)))
+        .unzip();
+    let tri_brute = Accel::build(AccelKind::None, &tris);
+    let sphere_brute = Accel::build(AccelKind::None, &spheres);
+    let mut checked = 0;
+    for y in 0..12 {
+        for x in 0..12 {
+            // 2x2 blocks of rays from one eye through grid points: vertices and edges.
+            let eye = Vec3::new(2.7, -3.0, 6.0);
+            let rays: [Ray; LANES] = std::array::from_fn(|l| {
+                let target = Vec3::new(
+                    (x + l % 2) as f64 * 0.5,
+                    (y + l / 2) as f64 * 0.5,
+                    if y % 3 == 0 { 1.0 } else { 0.0 },
+                );
+                Ray::new(eye, target - eye)
+            });
+            let t_max = [f64::INFINITY; LANES];
+            for (accels, brute, prims) in [
+                (&tri_accels, &tri_brute, &tris as &dyn PrimitiveSet),
+                (&sphere_accels, &sphere_brute, &spheres),
+            ] {
+                for a in accels {
+                    let near = a.nearest_packet(prims, &rays, &t_max, ALL_LANES);
+                    let occ = a.occluder_packet(prims, &rays, &t_max, ALL_LANES);
+                    for l in 0..LANES {
+                        let want = brute.nearest(prims, &rays[l], f64::INFINITY);
+                        assert_eq!(near[l], want, "{:?} lane {l} ({x}, {y})", a.kind());
+                        assert_eq!(occ[l].is_some(), want.is_some());
+                        checked += usize::from(want.is_some());
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 500, "{checked} hits checked");
 }
