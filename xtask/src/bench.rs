@@ -606,11 +606,8 @@ pub fn measure_with(
                     .map_or(TreeFigures::default(), |a| a.stats().into()),
                 traversal_steps: work.traversal_steps,
                 intersection_tests: work.intersection_tests,
-                bytes_per_primitive: (world.primitive_bytes()
-                    + world.shading_bytes()
-                    + run.accel.as_ref().map_or(0, |a| a.memory_bytes()))
-                    as f64
-                    / (world.triangle_count() + world.sphere_count()).max(1) as f64,
+                bytes_per_primitive: world
+                    .bytes_per_primitive(run.accel.as_ref().map_or(0, |a| a.memory_bytes())),
                 nts_per_ray: per_ray(work.traversal_steps),
                 nit_per_ray: per_ray(work.intersection_tests),
             });

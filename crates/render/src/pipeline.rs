@@ -50,10 +50,10 @@ pub fn run(
         kind,
         tree: accel.tree().map(|t| t.stats()),
         memory: MemorySection::new(
-            acc::PrimitiveSet::len(&world),
             world.primitive_bytes(),
             world.shading_bytes(),
             accel.memory_bytes(),
+            world.bytes_per_primitive(accel.memory_bytes()),
         ),
         triangles: world.triangle_count(),
         spheres: world.sphere_count(),

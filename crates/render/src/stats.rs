@@ -35,18 +35,18 @@ pub struct MemorySection {
 }
 
 impl MemorySection {
+    /// The parts, and `bytes_per_primitive` from `World::bytes_per_primitive`.
     pub fn new(
-        primitives: usize,
         primitive_bytes: usize,
         shading_bytes: usize,
         accel_bytes: usize,
+        bytes_per_primitive: f64,
     ) -> Self {
-        let total = primitive_bytes + shading_bytes + accel_bytes;
         MemorySection {
             primitive_bytes: primitive_bytes as u64,
             shading_bytes: shading_bytes as u64,
             accel_bytes: accel_bytes as u64,
-            bytes_per_primitive: total as f64 / primitives.max(1) as f64,
+            bytes_per_primitive,
         }
     }
 }
@@ -134,7 +134,7 @@ mod tests {
             },
             precision: "f64".into(),
             render: RenderSection::new(1.5, 4, 2, 9, &RenderStats::default()),
-            memory: MemorySection::new(5, 2 * 36 + 3 * 16, 10, 30),
+            memory: MemorySection::new(2 * 36 + 3 * 16, 10, 30, 32.0),
         };
         let v = serde_json::to_value(&f).unwrap();
         assert_eq!(v["memory"]["primitive_bytes"], 120);

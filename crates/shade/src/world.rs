@@ -320,6 +320,14 @@ impl World {
             + self.smooth_normals.len() * std::mem::size_of::<[Vec3; 3]>()
     }
 
+    /// Bytes per primitive of the world and an accelerator that keeps `accel_bytes`:
+    /// primitives, shading data and tree over the number of primitives (the figure `--stats`
+    /// and the bench report).
+    pub fn bytes_per_primitive(&self, accel_bytes: usize) -> f64 {
+        let total = self.primitive_bytes() + self.shading_bytes() + accel_bytes;
+        total as f64 / self.len().max(1) as f64
+    }
+
     /// The surface frame of `hit`, the nearest hit of `ray`.
     ///
     /// The geometric normal is turned toward the ray's origin (two-sided shading); the shading
