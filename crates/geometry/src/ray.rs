@@ -28,7 +28,15 @@ pub struct Ray {
 
 impl Ray {
     /// Builds a ray and its per-ray constants.
+    #[inline]
     pub fn new(origin: Vec3, dir: Vec3) -> Self {
+        Ray::with_inverse(origin, dir, dir.recip())
+    }
+
+    /// [`Ray::new`] given `inv_dir = dir.recip()` computed elsewhere (four rays at once, say):
+    /// the same ray, bit for bit.
+    #[inline]
+    pub fn with_inverse(origin: Vec3, dir: Vec3, inv_dir: Vec3) -> Self {
         debug_assert!(origin.is_finite() && dir.is_finite(), "non-finite ray");
         debug_assert!(dir != Vec3::ZERO, "zero ray direction");
         let abs = dir.abs();
@@ -45,11 +53,12 @@ impl Ray {
         if dir[kz] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
-        let sz = 1.0 / dir[kz];
+        // `1 / dir[kz]`, already in `inv_dir`.
+        let sz = inv_dir[kz];
         Ray {
             origin,
             dir,
-            inv_dir: dir.recip(),
+            inv_dir,
             kx,
             ky,
             kz,

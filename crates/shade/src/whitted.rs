@@ -2,7 +2,7 @@
 //! reflection, following the peers' shading (`embree_whitted.c`, `nff2pov.py`) term for term.
 
 use super::acc::{Accel, Counter, LaneMask, PrimitiveSet, LANES};
-use super::geo::{offset_ray_origin, Hit, Ray, Real, Vec3};
+use super::geo::{offset_ray_origin, Hit, Lanes, Ray, Real, Vec3};
 use super::{Camera, PointLight, SurfacePoint, World};
 use crate::stats::Tally;
 use crate::{Color, Settings};
@@ -297,12 +297,12 @@ impl<'a> Whitted<'a> {
         }
         let mut shadow: [Ray; LANES] = *rays;
         let mut t_max = [0.0; LANES];
-        let mut samples: [Option<LightSample>; LANES] = [None; LANES];
+        let points = ShadingLanes::new(&shading);
         for (li, light) in w.lights().iter().enumerate() {
             let mut trace: LaneMask = 0;
             let mut cached: LaneMask = 0;
+            let samples = points.toward(light);
             for l in 0..LANES {
-                samples[l] = shading[l].as_ref().and_then(|sh| sh.toward(light));
                 let Some(ls) = &samples[l] else {
                     continue;
                 };
@@ -394,6 +394,77 @@ struct LightSample {
     ndl: Real,
     ray: Ray,
     t_max: Real,
+}
+
+/// The shading points of a packet's lanes, four lanes per coordinate, for the light samples
+/// of all lanes at once.
+struct ShadingLanes {
+    /// Lanes with a hit.
+    live: LaneMask,
+    position: [Lanes; 3],
+    normal: [Lanes; 3],
+    origin: [Lanes; 3],
+}
+
+impl ShadingLanes {
+    fn new(shading: &[Option<Shading>; LANES]) -> Self {
+        let gather = |f: fn(&Shading) -> Vec3| -> [Lanes; 3] {
+            let v: [[Real; 3]; LANES] = std::array::from_fn(|l| {
+                shading[l].as_ref().map_or([0.0; 3], |sh| f(sh).to_array())
+            });
+            [0, 1, 2].map(|a| Lanes::from_array(v.map(|p| p[a])))
+        };
+        ShadingLanes {
+            live: (0..LANES).fold(0, |m, l| m | (shading[l].is_some() as LaneMask) << l),
+            position: gather(|sh| sh.surface.position),
+            normal: gather(|sh| sh.surface.shading_normal),
+            origin: gather(|sh| sh.origin),
+        }
+    }
+
+    /// [`Shading::toward`] for every lane, with the same operations lane by lane (glam's
+    /// `normalize_or_zero`, `length`, `recip` and `Ray::new` spelled out), so the same samples;
+    /// the divisions and square roots, a good part of a shadow packet's cost, run four at once.
+    #[inline]
+    fn toward(&self, light: &PointLight) -> [Option<LightSample>; LANES] {
+        let zero = Lanes::splat(0.0);
+        let lp = light.position.to_array();
+        let from_light = |p: &[Lanes; 3]| [0, 1, 2].map(|a| Lanes::splat(lp[a]) - p[a]);
+        let dot = |x: &[Lanes; 3], y: &[Lanes; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+        // `normalize_or_zero`: `v * (1 / |v|)` when that factor is finite and positive.
+        let v = from_light(&self.position);
+        let rcp = Lanes::splat(1.0) / dot(&v, &v).sqrt();
+        let unit = rcp.abs().lt(Lanes::splat(Real::INFINITY)) & zero.lt(rcp);
+        let l = v.map(|c| Lanes::select(unit, c * rcp, zero));
+        let ndl = dot(&self.normal, &l);
+        let to_light = from_light(&self.origin);
+        let dist = dot(&to_light, &to_light).sqrt();
+        let lit = self.live & zero.lt(ndl) & zero.lt(dist);
+        let mut out = [None; LANES];
+        if lit == 0 {
+            return out;
+        }
+        let dir = to_light.map(|c| c / dist);
+        let inv_dir = dir.map(|c| Lanes::splat(1.0) / c);
+        let t_max = (dist * Lanes::splat(1.0 - SHADOW_SHORTEN)).to_array();
+        let vec = |v: &[Lanes; 3]| {
+            let [x, y, z] = v.map(Lanes::to_array);
+            std::array::from_fn::<Vec3, LANES, _>(|i| Vec3::new(x[i], y[i], z[i]))
+        };
+        let (l, origin, dir, inv_dir) = (vec(&l), vec(&self.origin), vec(&dir), vec(&inv_dir));
+        let ndl = ndl.to_array();
+        for (i, o) in out.iter_mut().enumerate() {
+            if lit >> i & 1 != 0 {
+                *o = Some(LightSample {
+                    l: l[i],
+                    ndl: ndl[i],
+                    ray: Ray::with_inverse(origin[i], dir[i], inv_dir[i]),
+                    t_max: t_max[i],
+                });
+            }
+        }
+        out
+    }
 }
 
 impl Shading<'_> {
