@@ -385,12 +385,14 @@ fn count_axis(
     let mut lo = [Real::INFINITY; COUNT_BELOW];
     let mut hi = [Real::NEG_INFINITY; COUNT_BELOW];
     let mut flat = [Real::NAN; COUNT_BELOW];
+    let mut any_flat = false;
     for (j, (_, b)) in items.iter().enumerate() {
         let (l, h) = (event_pos(b.min[k]), event_pos(b.max[k]));
         lo[j] = l;
         hi[j] = h;
         if l == h {
             flat[j] = l;
+            any_flat = true;
         }
     }
     let lanes = items.len().div_ceil(COUNT_LANES) * COUNT_LANES;
@@ -405,10 +407,16 @@ fn count_axis(
                 continue;
             }
             let (mut n_l, mut n_r, mut n_p) = (0u32, 0u32, 0u32);
-            for ((&l, &h), &f) in lo_n.iter().zip(hi_n).zip(flat_n) {
+            for (&l, &h) in lo_n.iter().zip(hi_n) {
                 n_l += u32::from(l < x);
                 n_r += u32::from(h > x);
-                n_p += u32::from(f == x);
+            }
+            // Without flat boxes (spheres never have one) `n_p` is 0: a third of the compares
+            // saved.
+            if any_flat {
+                for &f in flat_n {
+                    n_p += u32::from(f == x);
+                }
             }
             let (n_l, n_r, n_p) = (n_l as usize, n_r as usize, n_p as usize);
             let at = WideBits::from(ordered_bits(x)) << 1;
