@@ -5,8 +5,8 @@
 //! mostly the same cells. A packet fetches each node once and decides for all its lanes
 //! together, as in Wald, Slusallek, Benthin and Wagner, "Interactive Rendering with Coherent
 //! Ray Tracing" (Eurographics 2001), so the node loads and the hard-to-predict branches of the
-//! walk are paid once per packet; the lane arithmetic is written as short loops over arrays,
-//! which the compiler turns into SIMD.
+//! walk are paid once per packet; the lanes' arithmetic runs four at once in
+//! [`Lanes`](super::geo::Lanes) (SSE in f32 on x86-64).
 //!
 //! # Exactness
 //! A lane is active in a cell exactly when the single-ray walk of its ray reaches that cell:

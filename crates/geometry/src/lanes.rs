@@ -18,6 +18,9 @@ macro_rules! portable_lanes {
         pub struct $name(pub [$t; 4]);
 
         impl $name {
+            /// Whether the lanes are one SIMD register (here: no, an array).
+            pub const SIMD: bool = false;
+
             #[inline(always)]
             pub fn splat(x: $t) -> Self {
                 $name([x; 4])
@@ -170,6 +173,9 @@ mod sse {
     }
 
     impl F32x4 {
+        /// Whether the lanes are one SIMD register (here: yes).
+        pub const SIMD: bool = true;
+
         #[inline(always)]
         pub fn splat(x: f32) -> Self {
             F32x4(unsafe { _mm_set1_ps(x) })

@@ -21,6 +21,9 @@ macro_rules! geometry_in_precision {
     ($real:ty, $vec:ty, $bits:ty, $wide:ty, $lanes:ty) => {
         /// Four [`Real`]s at once, for ray packets (see [`crate::lanes`]).
         pub type Lanes = $lanes;
+        /// Whether [`Lanes`] is a SIMD register here (else an array, with which packets are
+        /// slower than single rays: renderers then trace ray by ray).
+        pub const LANES_ARE_SIMD: bool = <$lanes>::SIMD;
         /// The scalar of all geometry in this precision.
         pub type Real = $real;
         /// The 3-vector of all geometry in this precision.

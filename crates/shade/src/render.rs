@@ -1,7 +1,7 @@
 //! The parallel tile renderer.
 
 use super::acc::{Accel, NoCount, RayCounts, LANES};
-use super::geo::Real;
+use super::geo::{Real, LANES_ARE_SIMD};
 use super::{Camera, Whitted, World};
 use crate::stats::{RenderStats, Tally, WorkCounter};
 use crate::{sample_offsets, Cancelled, Control, Film, Rendered, Settings, MAX_TILE_SIZE};
@@ -15,7 +15,8 @@ use std::sync::Mutex;
 ///
 /// Each tile is traced into a stack buffer and copied into the film; no heap allocation happens
 /// per ray. Without work counting, 2x2 blocks of pixels are traced as ray packets
-/// ([`Whitted::pixels_2x2`]); counting traces ray by ray (N_TS and N_IT are per-ray figures).
+/// ([`Whitted::pixels_2x2`]) where the packet lanes are SIMD registers (f32 on x86-64);
+/// counting traces ray by ray (N_TS and N_IT are per-ray figures), and so does f64.
 /// Both make the same image and the same ray and hit counts. Per-tile [`RenderStats`] are
 /// summed at the end. `accel` must have been built over `world`.
 pub fn render(
@@ -64,8 +65,10 @@ fn render_with<C: WorkCounter + Send>(
             let tw = (x1 - x0) as usize;
             let mut buf = [Vec3::ZERO; (MAX_TILE_SIZE * MAX_TILE_SIZE) as usize];
             let mut tally = Tally::<C>::default();
-            if std::mem::size_of::<C>() == 0 {
-                // Not counting work: 2x2 blocks of pixels as ray packets (same colours).
+            if std::mem::size_of::<C>() == 0 && LANES_ARE_SIMD {
+                // Not counting work: 2x2 blocks of pixels as ray packets (same colours). Where
+                // the lanes are arrays (f64 here) packets lose to single rays: measured on tree
+                // in f64, 0.80 s against 0.55 s.
                 for y in (y0..y1).step_by(2) {
                     for x in (x0..x1).step_by(2) {
                         let inside = |l: u32| x + l % 2 < x1 && y + l / 2 < y1;
