@@ -1,4 +1,5 @@
-//! Four scalars at once, for ray packets: [`F32x4`] (SSE on x86-64) and [`F64x4`].
+//! Four scalars at once, for ray packets: [`F32x4`] (one SSE register on x86-64) and [`F64x4`]
+//! (two SSE2 registers), arrays on other targets.
 //!
 //! Every operation gives, lane for lane, the value of the scalar operation it replaces (`+`,
 //! `-`, `*`, `f32::min`, `f32::max`, `f32::abs`, the comparisons), NaN included, so that a
@@ -9,7 +10,8 @@
 /// Bit `l` set for each lane `l` of four.
 pub type Mask4 = u32;
 
-/// The operations a packet needs, for [`F32x4`] and [`F64x4`] alike.
+/// The operations a packet needs, as arrays: [`F32x4`] and [`F64x4`] where there is no SSE.
+#[cfg_attr(target_arch = "x86_64", allow(unused_macros))]
 macro_rules! portable_lanes {
     ($name:ident, $t:ty) => {
         /// Four lanes, as an array: the portable form.
@@ -126,13 +128,14 @@ macro_rules! portable_lanes {
 
 #[cfg(not(target_arch = "x86_64"))]
 portable_lanes!(F32x4, f32);
+#[cfg(not(target_arch = "x86_64"))]
 portable_lanes!(F64x4, f64);
 
 #[cfg(target_arch = "x86_64")]
-pub use sse::F32x4;
+pub use sse::{F32x4, F64x4};
 
-/// [`F32x4`] in one SSE register. SSE2 is part of x86-64, so no feature detection, and its
-/// value intrinsics are safe to call.
+/// [`F32x4`] in one SSE register, [`F64x4`] in two. SSE2 is part of x86-64, so no feature
+/// detection.
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_code)] // SSE intrinsics are `unsafe fn`s; SSE2 is baseline on x86-64.
 mod sse {
@@ -281,72 +284,242 @@ mod sse {
             F32x4(unsafe { _mm_div_ps(self.0, o.0) })
         }
     }
+
+    /// Four `f64` lanes in two SSE2 registers: lanes 0-1 and 2-3.
+    #[derive(Clone, Copy, Debug)]
+    pub struct F64x4(__m128d, __m128d);
+
+    impl PartialEq for F64x4 {
+        fn eq(&self, o: &Self) -> bool {
+            self.to_array() == o.to_array()
+        }
+    }
+
+    /// Lanes `2 * half` and `2 * half + 1` of the mask `m` as all-ones / all-zeros lanes.
+    #[inline(always)]
+    fn halves_of(m: Mask4, half: u32) -> __m128d {
+        let bit = |i: u32| -(((m >> (2 * half + i)) & 1) as i64);
+        unsafe { _mm_castsi128_pd(_mm_set_epi64x(bit(1), bit(0))) }
+    }
+
+    #[inline(always)]
+    fn nan_takes_other_pd(a: __m128d, b: __m128d, m: __m128d) -> __m128d {
+        unsafe {
+            let b_nan = _mm_cmpunord_pd(b, b);
+            _mm_or_pd(_mm_and_pd(b_nan, a), _mm_andnot_pd(b_nan, m))
+        }
+    }
+
+    macro_rules! f64_lanes {
+        ($f:expr, $a:expr) => {
+            F64x4(unsafe { $f($a.0) }, unsafe { $f($a.1) })
+        };
+        ($f:expr, $a:expr, $b:expr) => {
+            F64x4(unsafe { $f($a.0, $b.0) }, unsafe { $f($a.1, $b.1) })
+        };
+    }
+
+    macro_rules! f64_mask {
+        ($f:expr, $a:expr, $b:expr) => {
+            unsafe {
+                (_mm_movemask_pd($f($a.0, $b.0)) | _mm_movemask_pd($f($a.1, $b.1)) << 2) as Mask4
+            }
+        };
+    }
+
+    impl F64x4 {
+        /// Whether the lanes are SIMD registers (here: yes, two).
+        pub const SIMD: bool = true;
+
+        #[inline(always)]
+        pub fn splat(x: f64) -> Self {
+            let v = unsafe { _mm_set1_pd(x) };
+            F64x4(v, v)
+        }
+        #[inline(always)]
+        pub fn from_array(a: [f64; 4]) -> Self {
+            unsafe { F64x4(_mm_set_pd(a[1], a[0]), _mm_set_pd(a[3], a[2])) }
+        }
+        #[inline(always)]
+        pub fn to_array(self) -> [f64; 4] {
+            unsafe {
+                [
+                    _mm_cvtsd_f64(self.0),
+                    _mm_cvtsd_f64(_mm_unpackhi_pd(self.0, self.0)),
+                    _mm_cvtsd_f64(self.1),
+                    _mm_cvtsd_f64(_mm_unpackhi_pd(self.1, self.1)),
+                ]
+            }
+        }
+        /// `self[l].min(o[l])`.
+        #[inline(always)]
+        pub fn min(self, o: Self) -> Self {
+            let m = f64_lanes!(_mm_min_pd, self, o);
+            F64x4(
+                nan_takes_other_pd(self.0, o.0, m.0),
+                nan_takes_other_pd(self.1, o.1, m.1),
+            )
+        }
+        /// `self[l].max(o[l])`.
+        #[inline(always)]
+        pub fn max(self, o: Self) -> Self {
+            let m = f64_lanes!(_mm_max_pd, self, o);
+            F64x4(
+                nan_takes_other_pd(self.0, o.0, m.0),
+                nan_takes_other_pd(self.1, o.1, m.1),
+            )
+        }
+        #[inline(always)]
+        pub fn abs(self) -> Self {
+            let magnitude = unsafe { _mm_castsi128_pd(_mm_set1_epi64x(i64::MAX)) };
+            F64x4(unsafe { _mm_and_pd(self.0, magnitude) }, unsafe {
+                _mm_and_pd(self.1, magnitude)
+            })
+        }
+        #[inline(always)]
+        pub fn sqrt(self) -> Self {
+            f64_lanes!(_mm_sqrt_pd, self)
+        }
+        /// `self[l].copysign(sign[l])`.
+        #[inline(always)]
+        pub fn copysign(self, sign: Self) -> Self {
+            let magnitude = unsafe { _mm_castsi128_pd(_mm_set1_epi64x(i64::MAX)) };
+            let pick = |m: __m128d, s: __m128d| unsafe {
+                _mm_or_pd(_mm_and_pd(magnitude, m), _mm_andnot_pd(magnitude, s))
+            };
+            F64x4(pick(self.0, sign.0), pick(self.1, sign.1))
+        }
+        #[inline(always)]
+        pub fn le(self, o: Self) -> Mask4 {
+            f64_mask!(_mm_cmple_pd, self, o)
+        }
+        #[inline(always)]
+        pub fn ge(self, o: Self) -> Mask4 {
+            f64_mask!(_mm_cmpge_pd, self, o)
+        }
+        #[inline(always)]
+        pub fn lt(self, o: Self) -> Mask4 {
+            f64_mask!(_mm_cmplt_pd, self, o)
+        }
+        #[inline(always)]
+        pub fn eq(self, o: Self) -> Mask4 {
+            f64_mask!(_mm_cmpeq_pd, self, o)
+        }
+        /// Lane `l` of `yes` where `mask` has bit `l`, else of `no`.
+        #[inline(always)]
+        pub fn select(mask: Mask4, yes: Self, no: Self) -> Self {
+            let pick = |m: __m128d, y: __m128d, n: __m128d| unsafe {
+                _mm_or_pd(_mm_and_pd(m, y), _mm_andnot_pd(m, n))
+            };
+            F64x4(
+                pick(halves_of(mask, 0), yes.0, no.0),
+                pick(halves_of(mask, 1), yes.1, no.1),
+            )
+        }
+    }
+
+    impl std::ops::Add for F64x4 {
+        type Output = Self;
+        #[inline(always)]
+        fn add(self, o: Self) -> Self {
+            f64_lanes!(_mm_add_pd, self, o)
+        }
+    }
+    impl std::ops::Sub for F64x4 {
+        type Output = Self;
+        #[inline(always)]
+        fn sub(self, o: Self) -> Self {
+            f64_lanes!(_mm_sub_pd, self, o)
+        }
+    }
+    impl std::ops::Mul for F64x4 {
+        type Output = Self;
+        #[inline(always)]
+        fn mul(self, o: Self) -> Self {
+            f64_lanes!(_mm_mul_pd, self, o)
+        }
+    }
+    impl std::ops::Div for F64x4 {
+        type Output = Self;
+        #[inline(always)]
+        fn div(self, o: Self) -> Self {
+            f64_lanes!(_mm_div_pd, self, o)
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    const ODD: [f32; 8] = [
-        0.0,
-        -0.0,
-        1.5,
-        -2.25,
-        f32::INFINITY,
-        f32::NEG_INFINITY,
-        f32::NAN,
-        1e-40,
-    ];
-
     /// Every lane operation against its scalar, bit for bit, over pairs of awkward values.
-    #[test]
-    fn lanes_match_the_scalar_operations() {
-        for (i, &x) in ODD.iter().enumerate() {
-            let a = [x, ODD[(i + 1) % 8], ODD[(i + 3) % 8], ODD[(i + 5) % 8]];
-            for &y in &ODD {
-                let b = [y, ODD[(i + 2) % 8], ODD[(i + 4) % 8], ODD[(i + 7) % 8]];
-                let (va, vb) = (F32x4::from_array(a), F32x4::from_array(b));
-                let same = |v: F32x4, f: fn(f32, f32) -> f32| {
-                    let got = v.to_array().map(f32::to_bits);
-                    let want: [u32; 4] = std::array::from_fn(|l| f(a[l], b[l]).to_bits());
-                    // NaN payloads may differ; NaN-ness may not.
-                    for l in 0..4 {
-                        let (g, w) = (f32::from_bits(got[l]), f32::from_bits(want[l]));
-                        let zeros = g == 0.0 && w == 0.0;
-                        assert!(
-                            got[l] == want[l] || (g.is_nan() && w.is_nan()) || zeros,
-                            "{a:?} {b:?}"
-                        );
-                    }
-                };
-                same(va + vb, |p, q| p + q);
-                same(va - vb, |p, q| p - q);
-                same(va * vb, |p, q| p * q);
-                same(va / vb, |p, q| p / q);
-                same(va.min(vb), f32::min);
-                same(va.max(vb), f32::max);
-                same(va.abs(), |p, _| p.abs());
-                same(va.sqrt(), |p, _| p.sqrt());
-                same(va.copysign(vb), f32::copysign);
-                let mask = |f: fn(f32, f32) -> bool| {
-                    (0..4).fold(0, |m, l| m | (f(a[l], b[l]) as u32) << l)
-                };
-                assert_eq!(va.le(vb), mask(|p, q| p <= q));
-                assert_eq!(va.ge(vb), mask(|p, q| p >= q));
-                assert_eq!(va.lt(vb), mask(|p, q| p < q));
-                assert_eq!(va.eq(vb), mask(|p, q| p == q));
-                for m in 0..16 {
-                    let s = F32x4::select(m, va, vb).to_array();
-                    for l in 0..4 {
-                        let want = if m >> l & 1 != 0 { a[l] } else { b[l] };
-                        assert_eq!(s[l].to_bits(), want.to_bits());
+    macro_rules! lanes_match {
+        ($name:ident, $lanes:ident, $t:ident) => {
+            #[test]
+            fn $name() {
+                let odd: [$t; 8] = [
+                    0.0,
+                    -0.0,
+                    1.5,
+                    -2.25,
+                    $t::INFINITY,
+                    $t::NEG_INFINITY,
+                    $t::NAN,
+                    $t::MIN_POSITIVE / 4.0,
+                ];
+                for (i, &x) in odd.iter().enumerate() {
+                    let a = [x, odd[(i + 1) % 8], odd[(i + 3) % 8], odd[(i + 5) % 8]];
+                    for &y in &odd {
+                        let b = [y, odd[(i + 2) % 8], odd[(i + 4) % 8], odd[(i + 7) % 8]];
+                        let (va, vb) = ($lanes::from_array(a), $lanes::from_array(b));
+                        let same = |v: $lanes, f: fn($t, $t) -> $t| {
+                            let got = v.to_array();
+                            for l in 0..4 {
+                                let (g, w) = (got[l], f(a[l], b[l]));
+                                // NaN payloads may differ, NaN-ness may not; so may the sign of
+                                // a zero that min or max picks.
+                                let zeros = g == 0.0 && w == 0.0;
+                                assert!(
+                                    g.to_bits() == w.to_bits()
+                                        || (g.is_nan() && w.is_nan())
+                                        || zeros,
+                                    "{a:?} {b:?}"
+                                );
+                            }
+                        };
+                        same(va + vb, |p, q| p + q);
+                        same(va - vb, |p, q| p - q);
+                        same(va * vb, |p, q| p * q);
+                        same(va / vb, |p, q| p / q);
+                        same(va.min(vb), $t::min);
+                        same(va.max(vb), $t::max);
+                        same(va.abs(), |p, _| p.abs());
+                        same(va.sqrt(), |p, _| p.sqrt());
+                        same(va.copysign(vb), $t::copysign);
+                        let mask = |f: fn($t, $t) -> bool| {
+                            (0..4).fold(0, |m, l| m | (f(a[l], b[l]) as u32) << l)
+                        };
+                        assert_eq!(va.le(vb), mask(|p, q| p <= q));
+                        assert_eq!(va.ge(vb), mask(|p, q| p >= q));
+                        assert_eq!(va.lt(vb), mask(|p, q| p < q));
+                        assert_eq!(va.eq(vb), mask(|p, q| p == q));
+                        for m in 0..16 {
+                            let s = $lanes::select(m, va, vb).to_array();
+                            for l in 0..4 {
+                                let want = if m >> l & 1 != 0 { a[l] } else { b[l] };
+                                assert_eq!(s[l].to_bits(), want.to_bits());
+                            }
+                        }
                     }
                 }
+                assert_eq!(
+                    $lanes::splat(2.0).min($lanes::splat($t::NAN)).to_array(),
+                    [2.0; 4]
+                );
             }
-        }
-        assert_eq!(
-            F64x4::splat(2.0).min(F64x4::splat(f64::NAN)).to_array(),
-            [2.0; 4]
-        );
+        };
     }
+
+    lanes_match!(f32_lanes_match_the_scalar_operations, F32x4, f32);
+    lanes_match!(f64_lanes_match_the_scalar_operations, F64x4, f64);
 }

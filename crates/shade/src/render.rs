@@ -15,8 +15,8 @@ use std::sync::Mutex;
 ///
 /// Each tile is traced into a stack buffer and copied into the film; no heap allocation happens
 /// per ray. Without work counting, 2x2 blocks of pixels are traced as ray packets
-/// ([`Whitted::pixels_2x2`]) where the packet lanes are SIMD registers (f32 on x86-64);
-/// counting traces ray by ray (N_TS and N_IT are per-ray figures), and so does f64.
+/// ([`Whitted::pixels_2x2`]) where the packet lanes are SIMD registers (x86-64); counting
+/// traces ray by ray (N_TS and N_IT are per-ray figures), and so do targets without SSE.
 /// Both make the same image and the same ray and hit counts. Per-tile [`RenderStats`] are
 /// summed at the end. `accel` must have been built over `world`.
 pub fn render(
@@ -67,8 +67,8 @@ fn render_with<C: WorkCounter + Send>(
             let mut tally = Tally::<C>::default();
             if std::mem::size_of::<C>() == 0 && LANES_ARE_SIMD {
                 // Not counting work: 2x2 blocks of pixels as ray packets (same colours). Where
-                // the lanes are arrays (f64 here) packets lose to single rays: measured on tree
-                // in f64, 0.80 s against 0.55 s.
+                // the lanes are arrays (targets without SSE) packets lose to single rays: with
+                // f64 lanes as arrays, tree rendered in 0.80 s against 0.55 s ray by ray.
                 for y in (y0..y1).step_by(2) {
                     for x in (x0..x1).step_by(2) {
                         let inside = |l: u32| x + l % 2 < x1 && y + l / 2 < y1;
