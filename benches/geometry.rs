@@ -54,10 +54,13 @@ fn primitives(c: &mut Criterion) {
             let mut hits = 0u32;
             for p in &packets {
                 let packet = RayPacket::new(p, 0b1111);
-                let sheared = packet.sheared.expect("coherent rays share the permutation");
+                assert!(
+                    packet.sheared.is_some(),
+                    "coherent rays share the permutation"
+                );
                 for t in &tris {
-                    let (h, _) = black_box(t).intersect_packet(
-                        &sheared,
+                    let h = black_box(t).intersect_packet(
+                        &packet,
                         Lanes::splat(Real::INFINITY),
                         0b1111,
                     );

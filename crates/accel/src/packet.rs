@@ -126,22 +126,30 @@ impl PacketFrame {
         } else {
             active & ALL_LANES & !dead & t0.le(t1)
         };
-        let at = |t: Lanes| [0, 1, 2].map(|a| self.origin[a] + self.dir[a] * t);
         let from_origin = t0.eq(zero);
-        let entry = at(t0);
+        let entry = self.points_at(t0);
         let entry = Points {
             t: t0,
-            p: [0, 1, 2].map(|a| Lanes::select(from_origin, self.origin[a], entry[a])),
+            p: [0, 1, 2].map(|a| Lanes::select(from_origin, self.origin[a], entry.p[a])),
         };
-        (mask, entry, Points { t: t1, p: at(t1) })
+        (mask, entry, self.points_at(t1))
+    }
+
+    /// Each lane's point at `t` (`RayFrame::point`).
+    #[inline(always)]
+    fn points_at(&self, t: Lanes) -> Points {
+        Points {
+            t,
+            p: [0, 1, 2].map(|a| self.origin[a] + self.dir[a] * t),
+        }
     }
 
     /// Each lane's point at `t` on the plane `axis k = split` (`RayFrame::point_on_plane`).
     #[inline(always)]
     fn points_on_plane(&self, t: Lanes, k: usize, split: Real) -> Points {
-        let mut p = [0, 1, 2].map(|a| self.origin[a] + self.dir[a] * t);
-        p[k] = Lanes::splat(split);
-        Points { t, p }
+        let mut q = self.points_at(t);
+        q.p[k] = Lanes::splat(split);
+        q
     }
 }
 
@@ -362,7 +370,7 @@ fn walk<S, V>(
     let packet = if mask == active & ALL_LANES {
         packet
     } else {
-        RayPacket::new(rays, mask)
+        packet.narrowed(mask)
     };
     let start = Frame {
         node: 0,

@@ -33,16 +33,14 @@ pub trait PrimitiveSet: Sync {
         mask: LaneMask,
     ) -> PacketHits {
         let t_max = t_max.to_array();
-        PacketHits::from_lanes(std::array::from_fn(|l| {
-            (mask >> l & 1 != 0)
-                .then(|| self.intersect(i, &packet.rays[l], t_max[l]))
-                .flatten()
+        PacketHits::per_lane(mask, |l| {
+            self.intersect(i, &packet.rays[l], t_max[l])
                 .map(|h| PrimHit {
                     t: h.t,
                     u: h.u,
                     v: h.v,
                 })
-        }))
+        })
     }
 }
 

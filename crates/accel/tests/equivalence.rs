@@ -51,21 +51,9 @@ impl PrimitiveSet for Mixed {
         t_max: Lanes,
         mask: LaneMask,
     ) -> PacketHits {
-        let one_by_one = |lanes: LaneMask| {
-            let t_max = t_max.to_array();
-            PacketHits::from_lanes(std::array::from_fn(|l| {
-                (lanes >> l & 1 != 0)
-                    .then(|| self.tris[i as usize].intersect(&packet.rays[l], t_max[l]))
-                    .flatten()
-            }))
-        };
-        match (self.tris.get(i as usize), &packet.sheared) {
-            (Some(t), Some(sheared)) => {
-                let (hits, on_edge) = t.intersect_packet(sheared, t_max, mask);
-                hits.merge(on_edge, one_by_one(on_edge))
-            }
-            (Some(_), None) => one_by_one(mask),
-            (None, _) => {
+        match self.tris.get(i as usize) {
+            Some(t) => t.intersect_packet(packet, t_max, mask),
+            None => {
                 self.spheres[i as usize - self.tris.len()].intersect_packet(packet, t_max, mask)
             }
         }

@@ -35,9 +35,11 @@ impl PacketHits {
         }
     }
 
-    /// The hits of lanes computed one by one (`None`: a miss).
+    /// The hits of the lanes of `mask`, computed one by one by `hit(lane)` (`None`: a miss).
     #[inline]
-    pub fn from_lanes(hits: [Option<PrimHit>; 4]) -> Self {
+    pub fn per_lane(mask: Mask4, mut hit: impl FnMut(usize) -> Option<PrimHit>) -> Self {
+        let hits: [Option<PrimHit>; 4] =
+            std::array::from_fn(|l| if mask >> l & 1 != 0 { hit(l) } else { None });
         let field = |f: fn(&PrimHit) -> Real| {
             Lanes::from_array(hits.each_ref().map(|h| h.as_ref().map_or(0.0, f)))
         };

@@ -99,27 +99,46 @@ pub struct ShearedLanes {
 impl<'a> RayPacket<'a> {
     /// The packet of `rays`, of which the lanes of `active` are traced.
     pub fn new(rays: &'a [Ray; 4], active: Mask4) -> Self {
+        let o = rays.each_ref().map(|r| r.origin.to_array());
+        let d = rays.each_ref().map(|r| r.dir.to_array());
+        RayPacket {
+            rays,
+            origin: [0, 1, 2].map(|a| Lanes::from_array(o.map(|p| p[a]))),
+            dir: [0, 1, 2].map(|a| Lanes::from_array(d.map(|p| p[a]))),
+            sheared: ShearedLanes::of(rays, active),
+        }
+    }
+
+    /// The packet with only the lanes of `active` (a subset of its own) left to trace: the
+    /// shared permutation is that of the remaining lanes.
+    pub fn narrowed(self, active: Mask4) -> Self {
+        RayPacket {
+            sheared: ShearedLanes::of(self.rays, active),
+            ..self
+        }
+    }
+}
+
+impl ShearedLanes {
+    /// The lane constants of the watertight test, when the rays of `active` share its axis
+    /// permutation.
+    fn of(rays: &[Ray; 4], active: Mask4) -> Option<Self> {
         let first = (active.trailing_zeros() as usize).min(3);
         let k = [rays[first].kx, rays[first].ky, rays[first].kz];
         let shared = (0..4)
             .filter(|l| active >> l & 1 != 0)
             .all(|l| [rays[l].kx, rays[l].ky, rays[l].kz] == k);
-        let o = rays.each_ref().map(|r| r.origin.to_array());
-        let d = rays.each_ref().map(|r| r.dir.to_array());
-        let sheared = shared.then(|| ShearedLanes {
-            k,
-            origin: k.map(|a| Lanes::from_array(o.map(|p| p[a]))),
-            shear: [
-                Lanes::from_array(rays.each_ref().map(|r| r.sx)),
-                Lanes::from_array(rays.each_ref().map(|r| r.sy)),
-                Lanes::from_array(rays.each_ref().map(|r| r.sz)),
-            ],
-        });
-        RayPacket {
-            rays,
-            origin: [0, 1, 2].map(|a| Lanes::from_array(o.map(|p| p[a]))),
-            dir: [0, 1, 2].map(|a| Lanes::from_array(d.map(|p| p[a]))),
-            sheared,
-        }
+        shared.then(|| {
+            let o = rays.each_ref().map(|r| r.origin.to_array());
+            ShearedLanes {
+                k,
+                origin: k.map(|a| Lanes::from_array(o.map(|p| p[a]))),
+                shear: [
+                    Lanes::from_array(rays.each_ref().map(|r| r.sx)),
+                    Lanes::from_array(rays.each_ref().map(|r| r.sy)),
+                    Lanes::from_array(rays.each_ref().map(|r| r.sz)),
+                ],
+            }
+        })
     }
 }

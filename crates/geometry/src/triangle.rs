@@ -1,4 +1,6 @@
-use super::{Aabb, Lanes, PacketHits, PrimHit, Primitive, Ray, Real, ShearedLanes, Vec3};
+use super::{
+    Aabb, Lanes, PacketHits, PrimHit, Primitive, Ray, RayPacket, Real, ShearedLanes, Vec3,
+};
 use crate::lanes::Mask4;
 
 /// A triangle given by its three vertices (36 bytes in f32).
@@ -97,6 +99,30 @@ impl Triangle {
         })
     }
 
+    /// [`Triangle::intersect_watertight`] for the lanes of `mask` of a packet: four lanes at
+    /// once when the rays share the test's axis permutation ([`Triangle::intersect_sheared`]),
+    /// the single-ray test for the lanes that does not decide and for packets that do not
+    /// share it. The same answers as the single-ray test, lane for lane.
+    #[inline]
+    pub fn intersect_packet(&self, p: &RayPacket, t_max: Lanes, mask: Mask4) -> PacketHits {
+        // (Only for the rare lanes that need it: no per-test unpacking of `t_max`.)
+        let one_by_one = |lanes: Mask4| {
+            let limits = t_max.to_array();
+            PacketHits::per_lane(lanes, |l| self.intersect_watertight(&p.rays[l], limits[l]))
+        };
+        match &p.sheared {
+            Some(sheared) => {
+                let (hits, on_edge) = self.intersect_sheared(sheared, t_max, mask);
+                if on_edge == 0 {
+                    hits
+                } else {
+                    hits.merge(on_edge, one_by_one(on_edge))
+                }
+            }
+            None => one_by_one(mask),
+        }
+    }
+
     /// [`Triangle::intersect_watertight`] for the lanes of `mask` at once, rays sharing one
     /// axis permutation: the same operations lane by lane, so the same answers.
     ///
@@ -104,7 +130,7 @@ impl Triangle {
     /// single-ray one: those where an edge function is exactly zero (the f64 recomputation and
     /// the edge-ownership rule).
     #[inline]
-    pub fn intersect_packet(
+    pub fn intersect_sheared(
         &self,
         p: &ShearedLanes,
         t_max: Lanes,
@@ -415,7 +441,7 @@ mod tests {
                 unreachable!()
             };
             let limits = [t_max, t_max * 0.5, t_max, t_max * 2.0];
-            let (hits, on_edge) = t.intersect_packet(&sheared, Lanes::from_array(limits), mask);
+            let (hits, on_edge) = t.intersect_sheared(&sheared, Lanes::from_array(limits), mask);
             let (hit, ts, us, vs) = (hits.mask, hits.t, hits.u, hits.v);
             prop_assert_eq!(hit & !mask, 0);
             prop_assert_eq!(on_edge & !mask, 0);

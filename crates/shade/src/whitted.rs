@@ -4,7 +4,7 @@
 use super::acc::{Accel, Counter, LaneMask, PrimitiveSet, LANES};
 use super::geo::{offset_ray_origin, Hit, Lanes, Ray, Real, Vec3};
 use super::{Camera, PointLight, SurfacePoint, World};
-use crate::stats::Tally;
+use crate::stats::{ByKind, Tally};
 use crate::{Color, Settings};
 use scene::Material;
 use std::cell::RefCell;
@@ -360,18 +360,15 @@ impl<'a> Whitted<'a> {
 /// Counts a ray at `depth` (0: primary) and its hit.
 #[inline]
 fn count_hit<C: Counter>(tally: &mut Tally<C>, depth: u32, hit: Option<Hit>) -> Option<Hit> {
-    if depth == 0 {
-        tally.rays.primary += 1;
-    } else {
-        tally.rays.reflection += 1;
-    }
-    if hit.is_some() {
+    fn of_kind(k: &mut ByKind, depth: u32) -> &mut u64 {
         if depth == 0 {
-            tally.hits.primary += 1;
+            &mut k.primary
         } else {
-            tally.hits.reflection += 1;
+            &mut k.reflection
         }
     }
+    *of_kind(&mut tally.rays, depth) += 1;
+    *of_kind(&mut tally.hits, depth) += u64::from(hit.is_some());
     hit
 }
 

@@ -430,9 +430,7 @@ impl PrimitiveSet for World {
         h.map(|h| Hit::new(i, h))
     }
 
-    /// Spheres test the four lanes at once, and so do triangles when the packet's rays share
-    /// the watertight test's axis permutation (lanes on an edge, and other packets, go one by
-    /// one).
+    /// The four-lane triangle and sphere tests (see [`Triangle::intersect_packet`]).
     #[inline]
     fn intersect_packet(
         &self,
@@ -441,30 +439,10 @@ impl PrimitiveSet for World {
         t_max: Lanes,
         mask: LaneMask,
     ) -> PacketHits {
-        let one_by_one = |lanes: LaneMask| {
-            let t_max = t_max.to_array();
-            PacketHits::from_lanes(std::array::from_fn(|l| {
-                (lanes >> l & 1 != 0)
-                    .then(|| {
-                        self.triangles[i as usize].intersect_watertight(&packet.rays[l], t_max[l])
-                    })
-                    .flatten()
-            }))
-        };
-        match (self.triangles.get(i as usize), &packet.sheared) {
-            (Some(tri), Some(sheared)) => {
-                let (hits, on_edge) = tri.intersect_packet(sheared, t_max, mask);
-                if on_edge == 0 {
-                    hits
-                } else {
-                    hits.merge(on_edge, one_by_one(on_edge))
-                }
-            }
-            (Some(_), None) => one_by_one(mask),
-            (None, _) => {
-                let sphere = &self.spheres[i as usize - self.triangles.len()];
-                sphere.intersect_packet(packet, t_max, mask)
-            }
+        match self.triangles.get(i as usize) {
+            Some(tri) => tri.intersect_packet(packet, t_max, mask),
+            None => self.spheres[i as usize - self.triangles.len()]
+                .intersect_packet(packet, t_max, mask),
         }
     }
 }
