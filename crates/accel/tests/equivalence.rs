@@ -439,3 +439,54 @@ fn double_precision_packets_match_brute_force() {
     }
     assert!(checked > 500, "{checked} hits checked");
 }
+
+/// A sliver (three nearly collinear vertices in the plane x = 0) hit near a vertex: the sheared
+/// edge functions of the watertight test cancel, and its `t` was 1e-4 short of the plane, so
+/// the trees (which clip the ray to the triangle's flat box at x = 0) disagreed with brute force
+/// on the any-hit query up to that `t`. Found by `rays_through_vertices_and_edges`.
+#[test]
+fn a_sliver_hit_is_where_the_ray_meets_its_plane() {
+    let t = Triangle::new(
+        Vec3::new(0.0, 1.1127207, 3.1981442),
+        Vec3::new(0.0, 1.6276997, 2.3255136),
+        Vec3::new(0.0, 3.0, 0.0),
+    );
+    let s = Mixed {
+        tris: vec![t],
+        spheres: vec![],
+    };
+    let d = Vec3::new(0.49493566, 0.6491948, -0.0061453413);
+    let r = Ray::new(t.v[0] + (t.v[1] - t.v[0]) * 0.0639638 - d * 3.0, d);
+    let brute = Accel::build(AccelKind::None, &s);
+    let h = brute
+        .nearest(&s, &r, Real::INFINITY)
+        .expect("the ray hits the sliver");
+    let crossing = -r.origin.x / r.dir.x;
+    assert!(
+        (h.t - crossing).abs() <= 4.0 * Real::EPSILON * crossing,
+        "{} vs {crossing}",
+        h.t
+    );
+    check(&s, &accels(&s), &brute, &r, Real::INFINITY).unwrap();
+}
+
+/// A degenerate triangle (three collinear vertices) whose f32 edge functions do not cancel
+/// exactly: the watertight test saw a hit of no area, with a meaningless distance. Its f64
+/// plane has a zero normal, so it is a miss for brute force and trees alike.
+#[test]
+fn a_collinear_triangle_is_never_hit() {
+    let t = Triangle::new(
+        Vec3::new(0.5, 3.0, 1.5),
+        Vec3::new(0.5, 1.5, 1.5),
+        Vec3::new(0.5, 0.0, 1.5),
+    );
+    let s = Mixed {
+        tris: vec![t],
+        spheres: vec![],
+    };
+    let d = Vec3::new(-0.084151775, 0.9316256, 0.093769215);
+    let r = Ray::new(t.v[0] + (t.v[1] - t.v[0]) * 0.9346194 - d * 3.0, d);
+    let brute = Accel::build(AccelKind::None, &s);
+    assert_eq!(brute.nearest(&s, &r, Real::INFINITY), None);
+    check(&s, &accels(&s), &brute, &r, Real::INFINITY).unwrap();
+}

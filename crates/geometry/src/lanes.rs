@@ -446,6 +446,51 @@ mod sse {
             f64_lanes!(_mm_div_pd, self, o)
         }
     }
+
+    impl F32x4 {
+        /// `self[l] as f64`.
+        #[inline(always)]
+        pub fn widen(self) -> F64x4 {
+            unsafe {
+                F64x4(
+                    _mm_cvtps_pd(self.0),
+                    _mm_cvtps_pd(_mm_movehl_ps(self.0, self.0)),
+                )
+            }
+        }
+        /// `w[l] as f32` (rounded to nearest, as `as` rounds).
+        #[inline(always)]
+        pub fn from_wide(w: F64x4) -> Self {
+            unsafe { F32x4(_mm_movelh_ps(_mm_cvtpd_ps(w.0), _mm_cvtpd_ps(w.1))) }
+        }
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+impl F32x4 {
+    /// `self[l] as f64`.
+    #[inline(always)]
+    pub fn widen(self) -> F64x4 {
+        F64x4(self.0.map(|x| x as f64))
+    }
+    /// `w[l] as f32`.
+    #[inline(always)]
+    pub fn from_wide(w: F64x4) -> Self {
+        F32x4(w.0.map(|x| x as f32))
+    }
+}
+
+impl F64x4 {
+    /// The lanes themselves: [`F32x4::widen`] for the f64 build.
+    #[inline(always)]
+    pub fn widen(self) -> F64x4 {
+        self
+    }
+    /// The lanes themselves: [`F32x4::from_wide`] for the f64 build.
+    #[inline(always)]
+    pub fn from_wide(w: F64x4) -> Self {
+        w
+    }
 }
 
 #[cfg(test)]
@@ -518,6 +563,20 @@ mod tests {
                 );
             }
         };
+    }
+
+    #[test]
+    fn widening_and_narrowing_match_the_casts() {
+        let odd = [1.0f32 / 3.0, -0.0, f32::INFINITY, f32::NAN];
+        let wide = F32x4::from_array(odd).widen().to_array();
+        for l in 0..4 {
+            assert!(wide[l].to_bits() == (odd[l] as f64).to_bits() || wide[l].is_nan());
+        }
+        let odd = [1.0f64 / 3.0, 1e39, -1e-50, f64::MIN_POSITIVE];
+        let narrow = F32x4::from_wide(F64x4::from_array(odd)).to_array();
+        for l in 0..4 {
+            assert_eq!(narrow[l].to_bits(), (odd[l] as f32).to_bits());
+        }
     }
 
     lanes_match!(f32_lanes_match_the_scalar_operations, F32x4, f32);

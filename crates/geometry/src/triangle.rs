@@ -1,7 +1,7 @@
 use super::{
     Aabb, Lanes, PacketHits, PrimHit, Primitive, Ray, RayPacket, Real, ShearedLanes, Vec3,
 };
-use crate::lanes::Mask4;
+use crate::lanes::{F64x4, Mask4};
 
 /// A triangle given by its three vertices (36 bytes in f32).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -87,7 +87,7 @@ impl Triangle {
         let cz = ray.sz * c[kz];
         let t_scaled = u * az + v * bz + w * cz;
         let inv_det = 1.0 / det;
-        let t = t_scaled * inv_det;
+        let t = self.plane_distance(ray, t_scaled * inv_det);
         // NaN fails both comparisons: it is a miss.
         if !(t > 0.0 && t <= t_max) {
             return None;
@@ -112,7 +112,7 @@ impl Triangle {
         };
         match &p.sheared {
             Some(sheared) => {
-                let (hits, on_edge) = self.intersect_sheared(sheared, t_max, mask);
+                let (hits, on_edge) = self.intersect_sheared(p, sheared, t_max, mask);
                 if on_edge == 0 {
                     hits
                 } else {
@@ -132,6 +132,7 @@ impl Triangle {
     #[inline]
     pub fn intersect_sheared(
         &self,
+        packet: &RayPacket,
         p: &ShearedLanes,
         t_max: Lanes,
         mask: Mask4,
@@ -166,7 +167,7 @@ impl Triangle {
         }
         let t_scaled = u * (sz * a_z) + v * (sz * b_z) + w * (sz * c_z);
         let inv_det = Lanes::splat(1.0) / det;
-        let t = t_scaled * inv_det;
+        let t = self.plane_distance_lanes(packet, t_scaled * inv_det);
         let hits = PacketHits {
             mask: inside & zero.lt(t) & t.le(t_max),
             t,
@@ -174,6 +175,73 @@ impl Triangle {
             v: w * inv_det,
         };
         (hits, on_edge)
+    }
+
+    /// The triangle's plane in f64: the normal `n = (v1 - v0) x (v2 - v0)` and `n . v0`, for
+    /// [`Triangle::plane_distance`]. From f32 vertices each difference and each product of the
+    /// cross product is exact, so each component of `n` is rounded once: accurate even for
+    /// slivers, whose f32 normal is not.
+    #[inline]
+    fn wide_plane(&self) -> ([f64; 3], f64) {
+        let [p, q, r] = self.v.map(|v| v.to_array().map(widen));
+        let e1 = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+        let e2 = [r[0] - p[0], r[1] - p[1], r[2] - p[2]];
+        let n = [
+            e1[1] * e2[2] - e1[2] * e2[1],
+            e1[2] * e2[0] - e1[0] * e2[2],
+            e1[0] * e2[1] - e1[1] * e2[0],
+        ];
+        (n, n[0] * p[0] + n[1] * p[1] + n[2] * p[2])
+    }
+
+    /// The distance along `ray` to the triangle's plane, `(n . v0 - n . o) / (n . d)` in f64,
+    /// rounded once to f32; NaN (a miss) where that is not finite: a degenerate triangle whose
+    /// f32 edge functions did not cancel exactly, or a ray parallel to the plane. `sheared`, the
+    /// watertight test's own distance, is kept in the f64 build.
+    ///
+    /// Why: the watertight test decides hit or miss robustly, but its distance
+    /// `(U z0 + V z1 + W z2) / (U + V + W)` is only as good as the edge functions, and those
+    /// cancel on slivers and at grazing angles. There its f32 distance was seen 1e-4 of `t`
+    /// short of the plane, more than the traversal's margin (`REL_TOL` in accel), and a tree,
+    /// which clips the ray to the triangle's cells, then disagreed with brute force. The plane's
+    /// f64 distance is good to far less than that margin: `n . v0` and `n . o` are each within
+    /// 2^-53 of their magnitude, which is small beside the f32 tolerance of the ray's
+    /// coordinates. (Ray Tracing Gems, ch. 6, makes the same point for the hit point, which
+    /// `shade` computes from the barycentrics for that reason.) In the f64 build the same
+    /// computation would add no precision.
+    #[inline]
+    fn plane_distance(&self, ray: &Ray, sheared: Real) -> Real {
+        if !REFINE_IN_F64 {
+            return sheared;
+        }
+        let (n, n_v0) = self.wide_plane();
+        let o = ray.origin.to_array().map(widen);
+        let d = ray.dir.to_array().map(widen);
+        let n_o = n[0] * o[0] + n[1] * o[1] + n[2] * o[2];
+        let n_d = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
+        let t = ((n_v0 - n_o) / n_d) as Real;
+        if t.abs() < Real::INFINITY {
+            t
+        } else {
+            Real::NAN
+        }
+    }
+
+    /// [`Triangle::plane_distance`] for the four lanes of `p`, with the same operations.
+    #[inline]
+    fn plane_distance_lanes(&self, p: &RayPacket, sheared: Lanes) -> Lanes {
+        if !REFINE_IN_F64 {
+            return sheared;
+        }
+        let (n, n_v0) = self.wide_plane();
+        let n = n.map(F64x4::splat);
+        let o = p.origin.map(Lanes::widen);
+        let d = p.dir.map(Lanes::widen);
+        let n_o = n[0] * o[0] + n[1] * o[1] + n[2] * o[2];
+        let n_d = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
+        let t = Lanes::from_wide((F64x4::splat(n_v0) - n_o) / n_d);
+        let finite = t.abs().lt(Lanes::splat(Real::INFINITY));
+        Lanes::select(finite, t, Lanes::splat(Real::NAN))
     }
 
     /// Bounds of the triangle clipped to `cell` ("perfect splits", Wald & Havran 2006), rounded
@@ -291,6 +359,10 @@ impl Primitive for Triangle {
         self.intersect_watertight(ray, t_max)
     }
 }
+
+/// Whether the distance is recomputed in f64 (the f32 build; in the f64 build it would be the
+/// same arithmetic).
+const REFINE_IN_F64: bool = Real::MANTISSA_DIGITS < f64::MANTISSA_DIGITS;
 
 /// A coordinate in f64 for the exact-zero fallback (a no-op cast in the f64 build).
 #[inline]
@@ -441,7 +513,7 @@ mod tests {
                 unreachable!()
             };
             let limits = [t_max, t_max * 0.5, t_max, t_max * 2.0];
-            let (hits, on_edge) = t.intersect_sheared(&sheared, Lanes::from_array(limits), mask);
+            let (hits, on_edge) = t.intersect_sheared(&packet, &sheared, Lanes::from_array(limits), mask);
             let (hit, ts, us, vs) = (hits.mask, hits.t, hits.u, hits.v);
             prop_assert_eq!(hit & !mask, 0);
             prop_assert_eq!(on_edge & !mask, 0);
