@@ -66,6 +66,7 @@ fn choose<S: PrimitiveSet + ?Sized>(
     if depth >= b.max_depth || !(cell.surface_area() > 0.0) {
         return None;
     }
+    let bins = bins_for(bins, n);
     let counts = bin_counts(bins, items, cell);
     let mut best = None;
     for k in 0..3 {
@@ -100,6 +101,15 @@ fn choose<S: PrimitiveSet + ?Sized>(
     best.filter(|c| b.worth_splitting(c, cell, n))
 }
 
+/// The bins of a node of `n` primitives: `max_bins` for large nodes, fewer for small ones,
+/// where `max_bins` planes per axis would far outnumber the `2n` bounds they stand for (and
+/// their sweep would cost more than the binning).
+fn bins_for(max_bins: usize, n: usize) -> usize {
+    (n.next_power_of_two() / 4)
+        .clamp(16, max_bins.max(16))
+        .min(max_bins)
+}
+
 /// Per axis `k`, the bins of the items' minima (`[2k * bins..][..bins]`) and maxima (the next
 /// `bins`), counted in one pass over the items; a flat axis keeps zero counts. Large nodes
 /// count chunks in parallel and add them up.
@@ -115,7 +125,9 @@ fn bin_counts(bins: usize, items: &[(u32, Aabb)], cell: &Aabb) -> Vec<u32> {
     });
     let count = |items: &[(u32, Aabb)]| {
         let mut counts = vec![0u32; 6 * bins];
-        let bin = |x: Real, k: usize| (((x - lo[k]) * scale[k]) as usize).min(bins - 1);
+        // Through i32, whose saturating conversion is cheaper than usize's; NaN goes to 0.
+        let top = bins as i32 - 1;
+        let bin = |x: Real, k: usize| (((x - lo[k]) * scale[k]) as i32).clamp(0, top) as usize;
         for (_, bx) in items {
             for k in 0..3 {
                 counts[2 * k * bins + bin(bx.min[k], k)] += 1;
