@@ -190,6 +190,7 @@ fn partition_chunk<S: PrimitiveSet + ?Sized>(
         Vec::with_capacity(items.len()),
         Vec::with_capacity(items.len()),
     );
+    let cell = left_cell.union(*right_cell);
     for &(i, bx) in items {
         let (lo, hi) = (bx.min[k], bx.max[k]);
         if hi <= s {
@@ -198,11 +199,10 @@ fn partition_chunk<S: PrimitiveSet + ?Sized>(
         } else if lo >= s {
             right.push((i, bx));
         } else {
-            let l = b.prims.clipped_bounds(i, left_cell);
+            let (l, r) = b.prims.split_bounds(i, &cell, k, s);
             if !l.is_empty() {
                 left.push((i, l));
             }
-            let r = b.prims.clipped_bounds(i, right_cell);
             if !r.is_empty() {
                 right.push((i, r));
             }

@@ -471,6 +471,8 @@ const COUNT_LANES: usize = 8;
 struct Scratch {
     items: Vec<Item>,
     events: Vec<WideBits>,
+    /// The left halves of a node's straddlers, between the right and the left pass.
+    halves: Vec<Aabb>,
 }
 
 /// A node waiting to be built: its cell, its primitives (global indices, ascending) and their
@@ -632,9 +634,7 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
         // Right items first, then left ones: the left child is built first and, once built,
         // leaves the right child's items at the end of the buffer.
         let end = scratch.items.len();
-        self.push_side(scratch, start..end, &split, Side::Right, &right_cell);
-        let mid = scratch.items.len();
-        self.push_side(scratch, start..end, &split, Side::Left, &left_cell);
+        let mid = self.push_sides(scratch, start..end, &split, &cell);
         let at = out.nodes.len();
         out.nodes.push(Node::leaf(0, 0));
         self.sorted_node(scratch, mid, left_cell, depth + 1, out);
@@ -644,27 +644,48 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
         scratch.items.truncate(start);
     }
 
-    /// Appends the items of `range` that go to `want` (straddlers clipped to `child`) in order.
-    fn push_side(
+    /// Appends the items of `range` that go right, then those that go left, each in order;
+    /// straddlers are clipped to both halves of `cell` at once. Returns where the left ones
+    /// begin.
+    fn push_sides(
         &self,
         scratch: &mut Scratch,
         range: std::ops::Range<usize>,
         split: &SplitChoice,
-        want: Side,
-        child: &Aabb,
-    ) {
-        for j in range {
+        cell: &Aabb,
+    ) -> usize {
+        scratch.halves.clear();
+        for j in range.clone() {
             let (i, b) = scratch.items[j];
-            let side = side_of(&b, split);
-            if side == want {
-                scratch.items.push((i, b));
-            } else if side == Side::Both {
-                let clipped = self.prims.clipped_bounds(i, child);
-                if !clipped.is_empty() {
-                    scratch.items.push((i, clipped));
+            match side_of(&b, split) {
+                Side::Right => scratch.items.push((i, b)),
+                Side::Both => {
+                    let (l, r) = self.prims.split_bounds(i, cell, split.axis, split.pos);
+                    if !r.is_empty() {
+                        scratch.items.push((i, r));
+                    }
+                    scratch.halves.push(l);
                 }
+                Side::Left => {}
             }
         }
+        let mid = scratch.items.len();
+        let mut halves = 0;
+        for j in range {
+            let (i, b) = scratch.items[j];
+            match side_of(&b, split) {
+                Side::Left => scratch.items.push((i, b)),
+                Side::Both => {
+                    let l = scratch.halves[halves];
+                    halves += 1;
+                    if !l.is_empty() {
+                        scratch.items.push((i, l));
+                    }
+                }
+                Side::Right => {}
+            }
+        }
+        mid
     }
 
     /// The cheapest plane of the node over `scratch.items[start..]`, sorting each axis's events.
@@ -766,9 +787,11 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
         let mut to_right = vec![u32::MAX; n];
         let mut new_left: [Vec<Event>; 3] = Default::default();
         let mut new_right: [Vec<Event>; 3] = Default::default();
+        let (k, pos) = (split.axis, split.pos);
         for (j, (&g, &s)) in node.prims.iter().zip(&side).enumerate() {
+            let halves = (s == Side::Both).then(|| self.prims.split_bounds(g, &node.cell, k, pos));
             if s != Side::Right {
-                let fresh = (s == Side::Both).then(|| self.prims.clipped_bounds(g, &left_cell));
+                let fresh = halves.map(|h| h.0);
                 if fresh.is_none_or(|b| !b.is_empty()) {
                     to_left[j] = left.prims.len() as u32;
                     if let Some(b) = fresh {
@@ -778,7 +801,7 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
                 }
             }
             if s != Side::Left {
-                let fresh = (s == Side::Both).then(|| self.prims.clipped_bounds(g, &right_cell));
+                let fresh = halves.map(|h| h.1);
                 if fresh.is_none_or(|b| !b.is_empty()) {
                     to_right[j] = right.prims.len() as u32;
                     if let Some(b) = fresh {
@@ -1007,11 +1030,10 @@ mod tests {
                 Side::Left => left.push((i, b)),
                 Side::Right => right.push((i, b)),
                 Side::Both => {
-                    let l = prims.clipped_bounds(i, &left_cell);
+                    let (l, r) = prims.split_bounds(i, &cell, k, s);
                     if !l.is_empty() {
                         left.push((i, l));
                     }
-                    let r = prims.clipped_bounds(i, &right_cell);
                     if !r.is_empty() {
                         right.push((i, r));
                     }

@@ -19,6 +19,18 @@ pub trait PrimitiveSet: Sync {
     /// Bounds of the part of primitive `i` inside `cell` (see [`Primitive::clipped_bounds`]).
     fn clipped_bounds(&self, i: u32, cell: &Aabb) -> Aabb;
 
+    /// [`PrimitiveSet::clipped_bounds`] for both halves of `cell` split at `pos` on axis `k`,
+    /// for a primitive that straddles the plane (see [`Primitive::split_bounds`]).
+    fn split_bounds(&self, i: u32, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+        let (mut below, mut above) = (*cell, *cell);
+        below.max[k] = pos;
+        above.min[k] = pos;
+        (
+            self.clipped_bounds(i, &below),
+            self.clipped_bounds(i, &above),
+        )
+    }
+
     /// The nearest intersection of primitive `i` with `0 < t <= t_max`.
     fn intersect(&self, i: u32, ray: &Ray, t_max: Real) -> Option<Hit>;
 
@@ -61,6 +73,11 @@ impl<P: Primitive + Sync> PrimitiveSet for [P] {
     }
 
     #[inline]
+    fn split_bounds(&self, i: u32, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+        self[i as usize].split_bounds(cell, k, pos)
+    }
+
+    #[inline]
     fn intersect(&self, i: u32, ray: &Ray, t_max: Real) -> Option<Hit> {
         self[i as usize]
             .intersect(ray, t_max)
@@ -82,6 +99,11 @@ impl<P: Primitive + Sync> PrimitiveSet for Vec<P> {
     #[inline]
     fn clipped_bounds(&self, i: u32, cell: &Aabb) -> Aabb {
         self.as_slice().clipped_bounds(i, cell)
+    }
+
+    #[inline]
+    fn split_bounds(&self, i: u32, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+        self.as_slice().split_bounds(i, cell, k, pos)
     }
 
     #[inline]

@@ -104,6 +104,16 @@ pub trait Primitive {
     /// be larger). Empty when the primitive certainly does not meet the cell.
     fn clipped_bounds(&self, cell: &Aabb) -> Aabb;
 
+    /// [`Primitive::clipped_bounds`] for both halves of `cell` split at `pos` on axis `k`
+    /// (below, above): what a build needs for a primitive that straddles the plane. Primitives
+    /// that clip can do both halves for less than twice one.
+    fn split_bounds(&self, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+        let (mut below, mut above) = (*cell, *cell);
+        below.max[k] = pos;
+        above.min[k] = pos;
+        (self.clipped_bounds(&below), self.clipped_bounds(&above))
+    }
+
     /// The nearest intersection with `0 < t <= t_max`, if any.
     fn intersect(&self, ray: &Ray, t_max: Real) -> Option<PrimHit>;
 }

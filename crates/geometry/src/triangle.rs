@@ -263,6 +263,74 @@ impl Triangle {
     }
 }
 
+impl Triangle {
+    /// [`Triangle::clip_to`] for both halves of `cell` split at `pos` on axis `k`: the
+    /// triangle is clipped to the cell once and the polygon cut at the plane, rather than
+    /// clipped to each half from the start. The planes are those `clip_to` uses for each half
+    /// (the cell's, widened), so the bounds are as conservative.
+    pub fn split_to(&self, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+        let (mut below, mut above) = (*cell, *cell);
+        below.max[k] = pos;
+        above.min[k] = pos;
+        let own = self.bounds();
+        let (tight_below, tight_above) = (own.intersection(below), own.intersection(above));
+        if tight_below.is_empty() || tight_above.is_empty() {
+            // Not a straddler after all: at most one half holds it.
+            return (self.clip_to(&below), self.clip_to(&above));
+        }
+        let mut buf = [[Vec3::ZERO; CLIP_CAP]; 2];
+        let poly = if self.v.iter().all(|&p| cell.contains(p)) {
+            &self.v[..]
+        } else {
+            match clip_polygon(&self.v, &widen_by_ulps(*cell), &mut buf) {
+                Some(p) => p,
+                None => return (Aabb::EMPTY, Aabb::EMPTY),
+            }
+        };
+        let (b, a) = split_polygon_bounds(
+            poly,
+            k,
+            widen_by_ulps(below).max[k],
+            widen_by_ulps(above).min[k],
+        );
+        let side = |b: Aabb, tight: Aabb| {
+            if b.is_empty() {
+                Aabb::EMPTY
+            } else {
+                widen_by_ulps(b).intersection(tight)
+            }
+        };
+        (side(b, tight_below), side(a, tight_above))
+    }
+}
+
+/// The bounds of the parts of the convex polygon `poly` with `p[k] <= below` and with
+/// `p[k] >= above`: one Sutherland-Hodgman step per side, in one pass, that keeps only the
+/// bounds. A crossing point keeps its computed `k` coordinate (not pinned to the plane): the
+/// caller widens the bounds and cuts them to the half anyway.
+fn split_polygon_bounds(poly: &[Vec3], k: usize, below: Real, above: Real) -> (Aabb, Aabb) {
+    let (mut lower, mut upper) = (Aabb::EMPTY, Aabb::EMPTY);
+    let mut p = poly[poly.len() - 1];
+    let mut pk = p[k];
+    for &q in poly {
+        let qk = q[k];
+        if (pk <= below) != (qk <= below) {
+            lower = lower.grow(p + (q - p) * ((below - pk) / (qk - pk)));
+        }
+        if qk <= below {
+            lower = lower.grow(q);
+        }
+        if (pk >= above) != (qk >= above) {
+            upper = upper.grow(p + (q - p) * ((above - pk) / (qk - pk)));
+        }
+        if qk >= above {
+            upper = upper.grow(q);
+        }
+        (p, pk) = (q, qk);
+    }
+    (lower, upper)
+}
+
 /// Whether a triangle owns the edge with 2D (sheared) direction `(ex, ey)`, given the sign of its
 /// determinant. Flipping the edge or the orientation flips the answer, so of two triangles that
 /// share an edge exactly one owns it.
@@ -283,10 +351,21 @@ fn widen_by_ulps(b: Aabb) -> Aabb {
 /// Sutherland-Hodgman clipping of a convex polygon against the six planes of `cell`; returns the
 /// bounds of what is left, or `None` when nothing is.
 pub fn clip_polygon_bounds(poly: &[Vec3], cell: &Aabb) -> Option<Aabb> {
-    // A triangle clipped by 6 planes has at most 9 vertices.
-    const CAP: usize = 16;
-    let mut buf = [[Vec3::ZERO; CAP]; 2];
-    let mut n = poly.len().min(CAP);
+    let mut buf = [[Vec3::ZERO; CLIP_CAP]; 2];
+    clip_polygon(poly, cell, &mut buf).map(|p| Aabb::from_points(p.iter().copied()))
+}
+
+/// Room for a clipped polygon: a triangle clipped by 6 planes has at most 9 vertices.
+const CLIP_CAP: usize = 16;
+
+/// Sutherland-Hodgman clipping of a convex polygon against the six planes of `cell`, in the
+/// two buffers of `buf`; returns what is left, or `None` when nothing is.
+fn clip_polygon<'b>(
+    poly: &'b [Vec3],
+    cell: &Aabb,
+    buf: &'b mut [[Vec3; CLIP_CAP]; 2],
+) -> Option<&'b [Vec3]> {
+    let mut n = poly.len().min(CLIP_CAP);
     buf[0][..n].copy_from_slice(&poly[..n]);
     let mut cur = 0;
     let extent = Aabb::from_points(poly[..n].iter().copied());
@@ -321,14 +400,14 @@ pub fn clip_polygon_bounds(poly: &[Vec3], cell: &Aabb) -> Option<Aabb> {
             let mut pin = inside(p);
             for &q in &src[..n] {
                 let qin = inside(q);
-                if pin != qin && m < CAP {
+                if pin != qin && m < CLIP_CAP {
                     let s = (bound - p[axis]) / (q[axis] - p[axis]);
                     let mut x = p + (q - p) * s;
                     x[axis] = bound;
                     dst[m] = x;
                     m += 1;
                 }
-                if qin && m < CAP {
+                if qin && m < CLIP_CAP {
                     dst[m] = q;
                     m += 1;
                 }
@@ -341,7 +420,7 @@ pub fn clip_polygon_bounds(poly: &[Vec3], cell: &Aabb) -> Option<Aabb> {
             cur = 1 - cur;
         }
     }
-    Some(Aabb::from_points(buf[cur][..n].iter().copied()))
+    Some(&buf[cur][..n])
 }
 
 impl Primitive for Triangle {
@@ -352,6 +431,10 @@ impl Primitive for Triangle {
 
     fn clipped_bounds(&self, cell: &Aabb) -> Aabb {
         self.clip_to(cell)
+    }
+
+    fn split_bounds(&self, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+        self.split_to(cell, k, pos)
     }
 
     #[inline]
@@ -582,6 +665,43 @@ mod tests {
             let p = t.v[0] * (1.0 - a - b) + t.v[1] * a + t.v[2] * b;
             if cell.contains(p) {
                 prop_assert!(clipped.contains(p), "{} outside {:?}", p, clipped);
+            }
+        }
+
+        /// Both halves at once, as a build splits a straddler: each half's bounds lie in the
+        /// half, hold the triangle's points there, and are no larger than `clip_to`'s beyond
+        /// rounding.
+        #[test]
+        fn split_bounds_cover_both_halves(
+            v in prop::array::uniform3(prop::array::uniform3(-10.0f32..10.0)),
+            lo in prop::array::uniform3(-8.0f32..4.0),
+            size in prop::array::uniform3(0.0f32..6.0),
+            k in 0usize..3, at in 0.0f32..1.0,
+            points in prop::collection::vec((0.0f32..1.0, 0.0f32..1.0), 16),
+        ) {
+            let t = Triangle::new(v[0].into(), v[1].into(), v[2].into());
+            let lo = Vec3::from(lo);
+            let cell = Aabb::new(lo, lo + Vec3::from(size));
+            let pos = cell.min[k] + (cell.max[k] - cell.min[k]) * at;
+            let (below, above) = t.split_to(&cell, k, pos);
+            let (mut below_cell, mut above_cell) = (cell, cell);
+            below_cell.max[k] = pos;
+            above_cell.min[k] = pos;
+            for (half, half_cell) in [(below, below_cell), (above, above_cell)] {
+                prop_assert!(half.is_empty() || (half_cell.contains(half.min) && half_cell.contains(half.max)));
+                for &(s, r) in &points {
+                    let (a, b) = if s + r > 1.0 { (1.0 - s, 1.0 - r) } else { (s, r) };
+                    let p = t.v[0] * (1.0 - a - b) + t.v[1] * a + t.v[2] * b;
+                    if half_cell.contains(p) {
+                        prop_assert!(half.contains(p), "{} outside {:?}", p, half);
+                    }
+                }
+                let alone = t.clip_to(&half_cell);
+                if !half.is_empty() && !alone.is_empty() {
+                    let slack = (cell.max.abs().max(cell.min.abs()) + Vec3::ONE) * 1e-5;
+                    prop_assert!(alone.min.cmple(half.min + slack).all() && half.max.cmple(alone.max + slack).all(),
+                        "{:?} beyond {:?}", half, alone);
+                }
             }
         }
     }

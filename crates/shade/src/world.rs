@@ -421,6 +421,15 @@ impl PrimitiveSet for World {
     }
 
     #[inline]
+    fn split_bounds(&self, i: u32, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+        let t = self.triangles.len();
+        match self.triangles.get(i as usize) {
+            Some(tri) => tri.split_bounds(cell, k, pos),
+            None => self.spheres[i as usize - t].split_bounds(cell, k, pos),
+        }
+    }
+
+    #[inline]
     fn intersect(&self, i: u32, ray: &Ray, t_max: Real) -> Option<Hit> {
         let t = self.triangles.len();
         let h = match self.triangles.get(i as usize) {
