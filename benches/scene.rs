@@ -132,6 +132,7 @@ fn traversal(c: &mut Criterion) {
                                     &rays,
                                     &[1.0; LANES],
                                     ALL_LANES,
+                                    &[accel::SKIP_NONE; LANES],
                                 );
                                 found.iter().filter(|h| h.is_some()).count()
                             })

@@ -47,20 +47,24 @@ impl BruteForce {
         t_max: Real,
         c: &mut C,
     ) -> bool {
-        self.occluder(prims, ray, t_max, c).is_some()
+        self.occluder(prims, ray, t_max, crate::SKIP_NONE, c)
+            .is_some()
     }
 
-    /// The lowest-index primitive hit with `0 < t <= t_max`, if any.
+    /// The lowest-index primitive other than `skip` hit with `0 < t <= t_max`, if any.
     pub fn occluder<S: PrimitiveSet + ?Sized, C: Counter>(
         &self,
         prims: &S,
         ray: &Ray,
         t_max: Real,
+        skip: u32,
         c: &mut C,
     ) -> Option<u32> {
         (0..self.len).find(|&i| {
-            c.intersection_test();
-            prims.intersect(i, ray, t_max).is_some()
+            i != skip && {
+                c.intersection_test();
+                prims.intersect(i, ray, t_max).is_some()
+            }
         })
     }
 }

@@ -18,6 +18,9 @@ mod params;
 mod stats;
 
 pub use counter::{Counter, NoCount, RayCounts};
+
+/// The `skip` of an any-hit query that skips no primitive.
+pub const SKIP_NONE: u32 = u32::MAX;
 pub use params::{AccelKind, AccelParams, BspParams, KdBuild, KdParams, DEFAULT_BINS, EXACT_BELOW};
 pub use stats::TreeStats;
 

@@ -307,6 +307,8 @@ impl PacketVisitor for Nearest {
 
 struct AnyHit {
     t_max: Lanes,
+    /// Per lane, a primitive not to test (`SKIP_NONE`: none).
+    skip: [u32; LANES],
     hit: [Option<u32>; LANES],
 }
 
@@ -321,7 +323,14 @@ impl PacketVisitor for AnyHit {
     ) -> LaneMask {
         let mut open = mask;
         for &i in indices {
-            let h = prims.intersect_packet(i, packet, self.t_max, open);
+            let mut lanes = open;
+            for (l, &s) in self.skip.iter().enumerate() {
+                lanes &= !(((s == i) as LaneMask) << l);
+            }
+            if lanes == 0 {
+                continue;
+            }
+            let h = prims.intersect_packet(i, packet, self.t_max, lanes);
             if h.mask != 0 {
                 for (l, hit) in self.hit.iter_mut().enumerate() {
                     if h.mask >> l & 1 != 0 {
@@ -505,17 +514,20 @@ impl Tree {
         v.hits()
     }
 
-    /// [`Tree::occluder`] for each lane of `active` (other lanes get `None`). Whether a lane
-    /// is occluded is the single ray's answer; which occluder is named may differ.
+    /// [`Tree::occluder`] for each lane of `active` (other lanes get `None`), lane `l`
+    /// skipping `skip[l]`. Whether a lane is occluded is the single ray's answer; which
+    /// occluder is named may differ.
     pub fn occluder_packet<S: PrimitiveSet + ?Sized>(
         &self,
         prims: &S,
         rays: &[Ray; LANES],
         t_max: &[Real; LANES],
         active: LaneMask,
+        skip: &[u32; LANES],
     ) -> [Option<u32>; LANES] {
         let mut v = AnyHit {
             t_max: Lanes::from_array(*t_max),
+            skip: *skip,
             hit: [None; LANES],
         };
         walk(self, prims, rays, t_max, active, &mut v);

@@ -101,23 +101,28 @@ impl Accel {
         t_max: Real,
         c: &mut C,
     ) -> bool {
-        self.occluder_counted(prims, ray, t_max, c).is_some()
+        self.occluder_counted(prims, ray, t_max, crate::SKIP_NONE, c)
+            .is_some()
     }
 
-    /// A primitive hit with `0 < t <= t_max` (the first found; which one depends on the
-    /// accelerator), or `None`: the occluder of a shadow ray, for a last-occluder cache.
+    /// A primitive other than `skip` hit with `0 < t <= t_max` (the first found; which one
+    /// depends on the accelerator), or `None`: the occluder of a shadow ray, for a
+    /// last-occluder cache. `skip` ([`crate::SKIP_NONE`] for none) is for the primitive a
+    /// shadow ray leaves when it cannot occlude the ray (a plane the ray moves away from):
+    /// the caller knows that, the tree does not.
     #[inline]
     pub fn occluder_counted<S: PrimitiveSet + ?Sized, C: Counter>(
         &self,
         prims: &S,
         ray: &Ray,
         t_max: Real,
+        skip: u32,
         c: &mut C,
     ) -> Option<u32> {
         match self {
-            Accel::None(b) => b.occluder(prims, ray, t_max, c),
-            Accel::Bsp(t) => t.tree().occluder(prims, ray, t_max, c),
-            Accel::Kd(t) => t.tree().occluder(prims, ray, t_max, c),
+            Accel::None(b) => b.occluder(prims, ray, t_max, skip, c),
+            Accel::Bsp(t) => t.tree().occluder(prims, ray, t_max, skip, c),
+            Accel::Kd(t) => t.tree().occluder(prims, ray, t_max, skip, c),
         }
     }
 
@@ -143,7 +148,8 @@ impl Accel {
     }
 
     /// [`Accel::occluder_counted`] for the lanes of `active` in a packet of rays (other lanes
-    /// get `None`); whether a lane is occluded is the single ray's answer.
+    /// get `None`), lane `l` skipping `skip[l]`; whether a lane is occluded is the single
+    /// ray's answer.
     #[inline]
     pub fn occluder_packet<S: PrimitiveSet + ?Sized>(
         &self,
@@ -151,15 +157,16 @@ impl Accel {
         rays: &[Ray; LANES],
         t_max: &[Real; LANES],
         active: LaneMask,
+        skip: &[u32; LANES],
     ) -> [Option<u32>; LANES] {
         match self {
             Accel::None(b) => std::array::from_fn(|l| {
                 (active >> l & 1 != 0)
-                    .then(|| b.occluder(prims, &rays[l], t_max[l], &mut NoCount))
+                    .then(|| b.occluder(prims, &rays[l], t_max[l], skip[l], &mut NoCount))
                     .flatten()
             }),
-            Accel::Bsp(t) => t.tree().occluder_packet(prims, rays, t_max, active),
-            Accel::Kd(t) => t.tree().occluder_packet(prims, rays, t_max, active),
+            Accel::Bsp(t) => t.tree().occluder_packet(prims, rays, t_max, active, skip),
+            Accel::Kd(t) => t.tree().occluder_packet(prims, rays, t_max, active, skip),
         }
     }
 }

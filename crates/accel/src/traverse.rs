@@ -245,6 +245,8 @@ impl LeafVisitor for Nearest {
 
 struct AnyHit {
     t_max: Real,
+    /// A primitive not to test (`SKIP_NONE`: none).
+    skip: u32,
     /// The first primitive found that is hit.
     hit: Option<u32>,
 }
@@ -259,8 +261,10 @@ impl LeafVisitor for AnyHit {
         c: &mut C,
     ) -> bool {
         self.hit = indices.iter().copied().find(|&i| {
-            c.intersection_test();
-            prims.intersect(i, ray, self.t_max).is_some()
+            i != self.skip && {
+                c.intersection_test();
+                prims.intersect(i, ray, self.t_max).is_some()
+            }
         });
         self.hit.is_some()
     }
@@ -410,19 +414,26 @@ impl Tree {
         t_max: Real,
         c: &mut C,
     ) -> bool {
-        self.occluder(prims, ray, t_max, c).is_some()
+        self.occluder(prims, ray, t_max, crate::SKIP_NONE, c)
+            .is_some()
     }
 
-    /// A primitive hit with `0 < t <= t_max` (the first one found, not necessarily the
-    /// nearest), or `None` when there is none: [`Tree::occluded`] naming its occluder.
+    /// A primitive other than `skip` hit with `0 < t <= t_max` (the first one found, not
+    /// necessarily the nearest), or `None` when there is none: [`Tree::occluded`] naming its
+    /// occluder. `skip` is for the surface a shadow ray leaves, when it cannot occlude it.
     pub fn occluder<S: PrimitiveSet + ?Sized, C: Counter>(
         &self,
         prims: &S,
         ray: &Ray,
         t_max: Real,
+        skip: u32,
         c: &mut C,
     ) -> Option<u32> {
-        let mut v = AnyHit { t_max, hit: None };
+        let mut v = AnyHit {
+            t_max,
+            skip,
+            hit: None,
+        };
         walk(self, prims, ray, t_max, &mut v, c);
         v.hit
     }

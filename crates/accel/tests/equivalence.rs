@@ -4,8 +4,8 @@
 //! split planes.
 
 use accel::{
-    Accel, AccelKind, AccelParams, BspParams, KdBuild, KdParams, LaneMask, PrimitiveSet, ALL_LANES,
-    LANES,
+    Accel, AccelKind, AccelParams, BspParams, KdBuild, KdParams, LaneMask, NoCount, PrimitiveSet,
+    ALL_LANES, LANES, SKIP_NONE,
 };
 use geometry::{
     Aabb, Hit, Lanes, PacketHits, Primitive, Ray, RayPacket, Real, Sphere, Triangle, Vec3,
@@ -212,6 +212,17 @@ fn check(
             tree.kind()
         );
         if let Some(h) = want {
+            // Skipping the nearest primitive, the trees find another occluder exactly when
+            // brute force does.
+            prop_assert_eq!(
+                tree.occluder_counted(s, ray, t_max, h.prim, &mut NoCount)
+                    .is_some(),
+                brute
+                    .occluder_counted(s, ray, t_max, h.prim, &mut NoCount)
+                    .is_some(),
+                "{} any-hit skipping the nearest",
+                tree.kind()
+            );
             // Any-hit up to exactly the nearest distance sees it; just before, only ties.
             prop_assert!(tree.occluded(s, ray, h.t));
             let before = h.t * 0.999;
@@ -241,7 +252,15 @@ fn check_packets(
         for active in [ALL_LANES, 0b1011 >> (n % 2), 0] {
             for tree in trees.iter().chain([brute]) {
                 let near = tree.nearest_packet(s, &packet, &limits, active);
-                let occ = tree.occluder_packet(s, &packet, &limits, active);
+                let occ = tree.occluder_packet(s, &packet, &limits, active, &[SKIP_NONE; LANES]);
+                // Each lane skipping its nearest primitive (lane 2 skipping none): what else
+                // occludes is brute force's answer with the same skip.
+                let skip: [u32; LANES] = std::array::from_fn(|l| {
+                    brute
+                        .nearest(s, &packet[l], limits[l])
+                        .map_or(SKIP_NONE, |h| if l == 2 { SKIP_NONE } else { h.prim })
+                });
+                let occ_skip = tree.occluder_packet(s, &packet, &limits, active, &skip);
                 for l in 0..LANES {
                     let on = active >> l & 1 != 0;
                     let want = brute.nearest(s, &packet[l], limits[l]).filter(|_| on);
@@ -254,6 +273,20 @@ fn check_packets(
                     );
                     if let Some(p) = occ[l] {
                         prop_assert!(s.intersect(p, &packet[l], limits[l]).is_some());
+                    }
+                    let other = brute
+                        .occluder_counted(s, &packet[l], limits[l], skip[l], &mut NoCount)
+                        .filter(|_| on);
+                    prop_assert_eq!(
+                        occ_skip[l].is_some(),
+                        other.is_some(),
+                        "{} skipping",
+                        tree.kind()
+                    );
+                    if let Some(p) = occ_skip[l] {
+                        prop_assert!(
+                            p != skip[l] && s.intersect(p, &packet[l], limits[l]).is_some()
+                        );
                     }
                 }
             }
@@ -432,7 +465,8 @@ fn double_precision_packets_match_brute_force() {
             ] {
                 for a in accels {
                     let near = a.nearest_packet(prims, &rays, &t_max, ALL_LANES);
-                    let occ = a.occluder_packet(prims, &rays, &t_max, ALL_LANES);
+                    let occ =
+                        a.occluder_packet(prims, &rays, &t_max, ALL_LANES, &[SKIP_NONE; LANES]);
                     for l in 0..LANES {
                         let want = brute.nearest(prims, &rays[l], f64::INFINITY);
                         assert_eq!(near[l], want, "{:?} lane {l} ({x}, {y})", a.kind());

@@ -6,6 +6,7 @@ use super::geo::{offset_ray_origin, Hit, Lanes, Ray, Real, Vec3};
 use super::{Camera, PointLight, SurfacePoint, World};
 use crate::stats::{ByKind, Tally};
 use crate::{Color, Settings};
+use accel::SKIP_NONE;
 use scene::Material;
 use std::cell::RefCell;
 
@@ -146,20 +147,29 @@ impl<'a> Whitted<'a> {
                 continue;
             };
             tally.rays.shadow += 1;
+            let skip = sh.cannot_occlude(&ls.ray);
             let occluded = match occluders.as_deref_mut() {
                 Some(cache) => {
                     let slot = &mut cache[self.slot(depth, li)];
-                    (*slot != NO_OCCLUDER && w.intersect(*slot, &ls.ray, ls.t_max).is_some()) || {
-                        let found =
-                            self.accel
-                                .occluder_counted(w, &ls.ray, ls.t_max, &mut tally.counter);
-                        *slot = found.unwrap_or(NO_OCCLUDER);
-                        found.is_some()
-                    }
+                    (*slot != NO_OCCLUDER
+                        && *slot != skip
+                        && w.intersect(*slot, &ls.ray, ls.t_max).is_some())
+                        || {
+                            let found = self.accel.occluder_counted(
+                                w,
+                                &ls.ray,
+                                ls.t_max,
+                                skip,
+                                &mut tally.counter,
+                            );
+                            *slot = found.unwrap_or(NO_OCCLUDER);
+                            found.is_some()
+                        }
                 }
                 None => self
                     .accel
-                    .occluded_counted(w, &ls.ray, ls.t_max, &mut tally.counter),
+                    .occluder_counted(w, &ls.ray, ls.t_max, skip, &mut tally.counter)
+                    .is_some(),
             };
             if occluded {
                 tally.hits.shadow += 1;
@@ -182,6 +192,11 @@ impl<'a> Whitted<'a> {
         let s = self.world.surface(ray, hit);
         let n = s.shading_normal;
         Shading {
+            flat_prim: if self.world.is_flat(hit.prim) {
+                hit.prim
+            } else {
+                SKIP_NONE
+            },
             material: &self.world.materials()[s.material],
             origin: offset_ray_origin(s.position, s.geometric_normal, s.position_error),
             refl: ray.dir - n * (2.0 * ray.dir.dot(n)),
@@ -301,18 +316,23 @@ impl<'a> Whitted<'a> {
         for (li, light) in w.lights().iter().enumerate() {
             let mut trace: LaneMask = 0;
             let mut cached: LaneMask = 0;
+            let mut skip = [SKIP_NONE; LANES];
             let samples = points.toward(light);
             for l in 0..LANES {
-                let Some(ls) = &samples[l] else {
+                let (Some(ls), Some(sh)) = (&samples[l], &shading[l]) else {
                     continue;
                 };
                 tally.rays.shadow += 1;
                 shadow[l] = ls.ray;
                 t_max[l] = ls.t_max;
+                skip[l] = sh.cannot_occlude(&ls.ray);
                 let slot = occluders
                     .as_deref()
                     .map_or(NO_OCCLUDER, |c| c[self.slot(0, li)]);
-                if slot != NO_OCCLUDER && w.intersect(slot, &ls.ray, ls.t_max).is_some() {
+                if slot != NO_OCCLUDER
+                    && slot != skip[l]
+                    && w.intersect(slot, &ls.ray, ls.t_max).is_some()
+                {
                     cached |= 1 << l;
                 } else {
                     trace |= 1 << l;
@@ -320,7 +340,7 @@ impl<'a> Whitted<'a> {
             }
             let mut occluded = cached;
             if trace != 0 {
-                let found = self.accel.occluder_packet(w, &shadow, &t_max, trace);
+                let found = self.accel.occluder_packet(w, &shadow, &t_max, trace, &skip);
                 for (l, f) in found.iter().enumerate() {
                     if let Some(p) = f {
                         occluded |= 1 << l;
@@ -376,6 +396,8 @@ fn count_hit<C: Counter>(tally: &mut Tally<C>, depth: u32, hit: Option<Hit>) -> 
 #[derive(Clone, Copy)]
 struct Shading<'a> {
     surface: SurfacePoint,
+    /// The primitive hit when it is flat (a triangle), else `SKIP_NONE`.
+    flat_prim: u32,
     material: &'a Material,
     /// Where shadow and mirror rays start: the hit point moved off the surface.
     origin: Vec3,
@@ -465,6 +487,21 @@ impl ShadingLanes {
 }
 
 impl Shading<'_> {
+    /// The primitive a shadow ray `ray` from here cannot hit, for the any-hit query to skip:
+    /// the flat primitive it leaves when the ray moves away from that primitive's plane (its
+    /// origin is offset to that side, so the plane lies behind it), else `SKIP_NONE`. Skipping
+    /// it changes no answer (its distance would be negative) and saves the test every shadow
+    /// ray would make in its first leaf. The threshold keeps rays that graze the plane, whose
+    /// rounded direction could point either way, tested.
+    #[inline]
+    fn cannot_occlude(&self, ray: &Ray) -> u32 {
+        if self.surface.geometric_normal.dot(ray.dir) > 16.0 * Real::EPSILON {
+            self.flat_prim
+        } else {
+            SKIP_NONE
+        }
+    }
+
     /// The shadow ray toward `light`, or `None` when the light is behind the surface (or at
     /// the point itself).
     #[inline]

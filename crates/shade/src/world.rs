@@ -323,6 +323,13 @@ impl World {
     /// Bytes per primitive of the world and an accelerator that keeps `accel_bytes`:
     /// primitives, shading data and tree over the number of primitives (the figure `--stats`
     /// and the bench report).
+    /// Whether primitive `prim` is flat (a triangle): a ray that moves away from its plane
+    /// cannot hit it.
+    #[inline]
+    pub fn is_flat(&self, prim: u32) -> bool {
+        (prim as usize) < self.triangles.len()
+    }
+
     pub fn bytes_per_primitive(&self, accel_bytes: usize) -> f64 {
         let total = self.primitive_bytes() + self.shading_bytes() + accel_bytes;
         total as f64 / self.len().max(1) as f64
