@@ -192,7 +192,7 @@ impl<'a> Whitted<'a> {
         let s = self.world.surface(ray, hit);
         let n = s.shading_normal;
         Shading {
-            flat_prim: if self.world.is_flat(hit.prim) {
+            convex_prim: if self.world.convex_toward_normal(hit.prim, &s) {
                 hit.prim
             } else {
                 SKIP_NONE
@@ -396,8 +396,9 @@ fn count_hit<C: Counter>(tally: &mut Tally<C>, depth: u32, hit: Option<Hit>) -> 
 #[derive(Clone, Copy)]
 struct Shading<'a> {
     surface: SurfacePoint,
-    /// The primitive hit when it is flat (a triangle), else `SKIP_NONE`.
-    flat_prim: u32,
+    /// The primitive hit when it is convex toward the geometric normal (a triangle; a sphere
+    /// seen from outside), else `SKIP_NONE`.
+    convex_prim: u32,
     material: &'a Material,
     /// Where shadow and mirror rays start: the hit point moved off the surface.
     origin: Vec3,
@@ -488,15 +489,16 @@ impl ShadingLanes {
 
 impl Shading<'_> {
     /// The primitive a shadow ray `ray` from here cannot hit, for the any-hit query to skip:
-    /// the flat primitive it leaves when the ray moves away from that primitive's plane (its
-    /// origin is offset to that side, so the plane lies behind it), else `SKIP_NONE`. Skipping
-    /// it changes no answer (its distance would be negative) and saves the test every shadow
-    /// ray would make in its first leaf. The threshold keeps rays that graze the plane, whose
-    /// rounded direction could point either way, tested.
+    /// the primitive it leaves, when that is convex toward the geometric normal and the ray
+    /// moves away from the tangent plane (its origin is offset to that side, so a triangle's
+    /// plane lies behind it and a sphere only falls away), else `SKIP_NONE`. Skipping it
+    /// changes no answer and saves the test every shadow ray would make in its first leaf.
+    /// The threshold keeps rays that graze the plane, whose rounded direction could point
+    /// either way, tested.
     #[inline]
     fn cannot_occlude(&self, ray: &Ray) -> u32 {
         if self.surface.geometric_normal.dot(ray.dir) > 16.0 * Real::EPSILON {
-            self.flat_prim
+            self.convex_prim
         } else {
             SKIP_NONE
         }

@@ -323,11 +323,15 @@ impl World {
     /// Bytes per primitive of the world and an accelerator that keeps `accel_bytes`:
     /// primitives, shading data and tree over the number of primitives (the figure `--stats`
     /// and the bench report).
-    /// Whether primitive `prim` is flat (a triangle): a ray that moves away from its plane
-    /// cannot hit it.
+    /// Whether the surface of `prim` at `s` is convex toward `s.geometric_normal`, so that a
+    /// ray leaving `s` on that side and moving away from the tangent plane cannot hit `prim`
+    /// again: a triangle (a plane) from either side, a sphere from outside only.
     #[inline]
-    pub fn is_flat(&self, prim: u32) -> bool {
-        (prim as usize) < self.triangles.len()
+    pub fn convex_toward_normal(&self, prim: u32, s: &SurfacePoint) -> bool {
+        match (prim as usize).checked_sub(self.triangles.len()) {
+            None => true,
+            Some(i) => s.geometric_normal.dot(s.position - self.spheres[i].center) > 0.0,
+        }
     }
 
     pub fn bytes_per_primitive(&self, accel_bytes: usize) -> f64 {
@@ -687,6 +691,40 @@ mod tests {
             light_intensity(Some(Vec3::new(1.0, 0.5, 0.0)), 4),
             Vec3::new(0.5, 0.25, 0.0)
         );
+    }
+
+    /// A shadow ray may skip the surface it leaves only where that surface is convex toward
+    /// the side it leaves on: a triangle from both sides, a sphere from outside, never a
+    /// sphere from inside (a ray from its inner wall toward an outside light hits the far
+    /// wall).
+    #[test]
+    fn convex_toward_the_normal_only_outside_spheres() {
+        let w = World::new(&Scene {
+            meshes: vec![quad(0.0, 0, false)],
+            spheres: vec![SphereDesc {
+                center: DVec3::new(0.0, 0.0, 5.0),
+                radius: 2.0,
+                material: 0,
+            }],
+            ..Scene::default()
+        })
+        .unwrap();
+        let brute = accel::BruteForce::new(&w);
+        let at = |o: Vec3, d: Vec3| {
+            let r = Ray::new(o, d);
+            let h = brute
+                .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
+                .unwrap();
+            // (hit a sphere, convex toward the faced normal)
+            (
+                h.prim >= 2,
+                w.convex_toward_normal(h.prim, &w.surface(&r, &h)),
+            )
+        };
+        assert_eq!(at(Vec3::new(0.1, 0.2, -1.0), Vec3::Z), (false, true));
+        assert_eq!(at(Vec3::new(0.1, 0.2, 1.0), -Vec3::Z), (false, true));
+        assert_eq!(at(Vec3::new(0.1, 0.2, 10.0), -Vec3::Z), (true, true));
+        assert_eq!(at(Vec3::new(0.1, 0.2, 5.0), Vec3::Z), (true, false));
     }
 
     #[test]
