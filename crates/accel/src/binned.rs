@@ -9,7 +9,7 @@
 //! binning and partition run over parallel chunks: there, one node holds every primitive and
 //! the subtree parallelism has nothing to split yet.
 
-use super::geo::{Aabb, Real};
+use super::geo::{Aabb, Lanes, Real};
 use super::kd::{Builder, SplitChoice};
 use super::tree::{split_cell, Subtree, PARALLEL_MIN_PRIMS};
 use super::PrimitiveSet;
@@ -123,16 +123,30 @@ fn bin_counts(bins: usize, items: &[(u32, Aabb)], cell: &Aabb) -> Vec<u32> {
             0.0
         }
     });
+    // Bin `trunc((x - lo[k]) * scale[k])` clamped to `0..bins` (NaN to 0), six bounds per item
+    // in two groups of lanes: the three minima with the x maximum, then the y and z maxima.
+    let top = (bins - 1) as Real;
+    let group = |a: [usize; 4]| {
+        (
+            Lanes::from_array(a.map(|k| lo[k])),
+            Lanes::from_array(a.map(|k| scale[k])),
+        )
+    };
+    let (lo_a, scale_a) = group([0, 1, 2, 0]);
+    let (lo_b, scale_b) = group([1, 2, 1, 2]);
     let count = |items: &[(u32, Aabb)]| {
         let mut counts = vec![0u32; 6 * bins];
-        // Through i32, whose saturating conversion is cheaper than usize's; NaN goes to 0.
-        let top = bins as i32 - 1;
-        let bin = |x: Real, k: usize| (((x - lo[k]) * scale[k]) as i32).clamp(0, top) as usize;
         for (_, bx) in items {
-            for k in 0..3 {
-                counts[2 * k * bins + bin(bx.min[k], k)] += 1;
-                counts[(2 * k + 1) * bins + bin(bx.max[k], k)] += 1;
-            }
+            let (p, q) = (bx.min, bx.max);
+            let a = ((Lanes::from_array([p.x, p.y, p.z, q.x]) - lo_a) * scale_a).bin_indices(top);
+            let b = ((Lanes::from_array([q.y, q.z, q.y, q.z]) - lo_b) * scale_b).bin_indices(top);
+            // Minima of axis k count at [2k * bins..], maxima at [(2k + 1) * bins..].
+            counts[a[0] as usize] += 1;
+            counts[2 * bins + a[1] as usize] += 1;
+            counts[4 * bins + a[2] as usize] += 1;
+            counts[bins + a[3] as usize] += 1;
+            counts[3 * bins + b[0] as usize] += 1;
+            counts[5 * bins + b[1] as usize] += 1;
         }
         counts
     };

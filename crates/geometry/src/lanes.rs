@@ -447,7 +447,29 @@ mod sse {
         }
     }
 
+    impl F64x4 {
+        /// [`F32x4::bin_indices`] for f64 lanes.
+        #[inline(always)]
+        pub fn bin_indices(self, top: f64) -> [u32; 4] {
+            unsafe {
+                let (zero, top) = (_mm_setzero_pd(), _mm_set1_pd(top));
+                let lo = _mm_cvttpd_epi32(_mm_min_pd(_mm_max_pd(self.0, zero), top));
+                let hi = _mm_cvttpd_epi32(_mm_min_pd(_mm_max_pd(self.1, zero), top));
+                std::mem::transmute::<__m128i, [u32; 4]>(_mm_unpacklo_epi64(lo, hi))
+            }
+        }
+    }
+
     impl F32x4 {
+        /// `(self[l] as i32).clamp(0, top as i32) as u32` per lane, for `top` a whole number
+        /// below 2^24: clamped as floats (NaN goes to 0, as the cast sends it), then truncated.
+        #[inline(always)]
+        pub fn bin_indices(self, top: f32) -> [u32; 4] {
+            unsafe {
+                let c = _mm_min_ps(_mm_max_ps(self.0, _mm_setzero_ps()), _mm_set1_ps(top));
+                std::mem::transmute::<__m128i, [u32; 4]>(_mm_cvttps_epi32(c))
+            }
+        }
         /// `self[l] as f64`.
         #[inline(always)]
         pub fn widen(self) -> F64x4 {
@@ -468,6 +490,11 @@ mod sse {
 
 #[cfg(not(target_arch = "x86_64"))]
 impl F32x4 {
+    /// `(self[l] as i32).clamp(0, top as i32) as u32` per lane.
+    #[inline(always)]
+    pub fn bin_indices(self, top: f32) -> [u32; 4] {
+        self.0.map(|x| (x as i32).clamp(0, top as i32) as u32)
+    }
     /// `self[l] as f64`.
     #[inline(always)]
     pub fn widen(self) -> F64x4 {
@@ -477,6 +504,15 @@ impl F32x4 {
     #[inline(always)]
     pub fn from_wide(w: F64x4) -> Self {
         F32x4(w.0.map(|x| x as f32))
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+impl F64x4 {
+    /// `(self[l] as i32).clamp(0, top as i32) as u32` per lane.
+    #[inline(always)]
+    pub fn bin_indices(self, top: f64) -> [u32; 4] {
+        self.0.map(|x| (x as i32).clamp(0, top as i32) as u32)
     }
 }
 
@@ -563,6 +599,41 @@ mod tests {
                 );
             }
         };
+    }
+
+    /// The clamped truncation a binning uses, against the saturating cast it replaces.
+    #[test]
+    fn bin_indices_match_the_clamped_cast() {
+        let odd = [
+            -1.5,
+            -0.5,
+            -0.0,
+            0.0,
+            0.25,
+            0.999,
+            1.0,
+            6.5,
+            7.0,
+            7.999,
+            8.0,
+            1e9,
+            -1e9,
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+        ];
+        let top = 7;
+        for c in odd.chunks(4) {
+            let a: [f32; 4] = c.try_into().unwrap();
+            let want = a.map(|x| (x as i32).clamp(0, top) as u32);
+            assert_eq!(F32x4::from_array(a).bin_indices(top as f32), want, "{a:?}");
+            let wide = a.map(|x| x as f64);
+            assert_eq!(
+                F64x4::from_array(wide).bin_indices(top as f64),
+                want,
+                "{a:?}"
+            );
+        }
     }
 
     #[test]
