@@ -11,7 +11,7 @@
 
 use super::geo::{Aabb, Lanes, Real};
 use super::kd::{Builder, SplitChoice};
-use super::tree::{split_cell, Subtree, PARALLEL_MIN_PRIMS};
+use super::tree::{Subtree, PARALLEL_MIN_PRIMS};
 use super::PrimitiveSet;
 use rayon::prelude::*;
 
@@ -42,8 +42,8 @@ pub(crate) fn node<S: PrimitiveSet + ?Sized>(
         return;
     };
     let (k, s) = (split.axis, split.pos);
-    let (left_cell, right_cell) = split_cell(&cell, k, s);
-    let (left, right) = partition(b, items, k, s, &left_cell, &right_cell);
+    let (left_cell, right_cell) = cell.split_at(k, s);
+    let (left, right) = partition(b, items, &cell, k, s);
     let parallel = left.len() + right.len() > PARALLEL_MIN_PRIMS;
     out.push_inner(
         k,
@@ -170,17 +170,16 @@ const PARALLEL_BIN_MIN: usize = 1 << 16;
 fn partition<S: PrimitiveSet + ?Sized>(
     b: &Builder<'_, S>,
     items: Items,
+    cell: &Aabb,
     k: usize,
     s: Real,
-    left_cell: &Aabb,
-    right_cell: &Aabb,
 ) -> (Items, Items) {
     if items.len() > PARALLEL_BIN_MIN {
         // One node at the top of the tree: partition chunks in parallel, then concatenate in
         // order (children keep their items ascending).
         let parts: Vec<(Items, Items)> = items
             .par_chunks(PARALLEL_BIN_MIN / 2)
-            .map(|chunk| partition_chunk(b, chunk, k, s, left_cell, right_cell))
+            .map(|chunk| partition_chunk(b, chunk, cell, k, s))
             .collect();
         let (mut left, mut right) = (Vec::new(), Vec::new());
         for (l, r) in parts {
@@ -189,22 +188,20 @@ fn partition<S: PrimitiveSet + ?Sized>(
         }
         return (left, right);
     }
-    partition_chunk(b, &items, k, s, left_cell, right_cell)
+    partition_chunk(b, &items, cell, k, s)
 }
 
 fn partition_chunk<S: PrimitiveSet + ?Sized>(
     b: &Builder<'_, S>,
     items: &[(u32, Aabb)],
+    cell: &Aabb,
     k: usize,
     s: Real,
-    left_cell: &Aabb,
-    right_cell: &Aabb,
 ) -> (Items, Items) {
     let (mut left, mut right) = (
         Vec::with_capacity(items.len()),
         Vec::with_capacity(items.len()),
     );
-    let cell = left_cell.union(*right_cell);
     for &(i, bx) in items {
         let (lo, hi) = (bx.min[k], bx.max[k]);
         if hi <= s {
@@ -213,7 +210,7 @@ fn partition_chunk<S: PrimitiveSet + ?Sized>(
         } else if lo >= s {
             right.push((i, bx));
         } else {
-            let (l, r) = b.prims.split_bounds(i, &cell, k, s);
+            let (l, r) = b.prims.split_bounds(i, cell, k, s);
             if !l.is_empty() {
                 left.push((i, l));
             }

@@ -6,7 +6,7 @@
 
 use super::geo::{Aabb, Real};
 use super::tree::{
-    bounded_items, default_max_depth, split_cell, Subtree, Tree, MAX_TREE_DEPTH, PARALLEL_MIN_PRIMS,
+    bounded_items, default_max_depth, Subtree, Tree, MAX_TREE_DEPTH, PARALLEL_MIN_PRIMS,
 };
 use super::{BspParams, PrimitiveSet};
 
@@ -63,7 +63,7 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
             return;
         }
         let split = cell.min[k] + 0.5 * extent;
-        let (left_cell, right_cell) = split_cell(&cell, k, split);
+        let (left_cell, right_cell) = cell.split_at(k, split);
         let (left, right) = self.distribute(&items, k, split, &left_cell, &right_cell);
         // Cells smaller than their primitives copy nearly every primitive into both halves;
         // past that point splitting only multiplies references (a soup of 100k spheres built to

@@ -10,8 +10,7 @@
 
 use super::geo::{Aabb, Real, RealBits, WideBits};
 use super::tree::{
-    bounded_items, default_max_depth, split_cell, Node, Subtree, Tree, MAX_TREE_DEPTH,
-    PARALLEL_MIN_PRIMS,
+    bounded_items, default_max_depth, Node, Subtree, Tree, MAX_TREE_DEPTH, PARALLEL_MIN_PRIMS,
 };
 use super::{KdBuild, KdParams, PrimitiveSet};
 use rayon::prelude::*;
@@ -630,7 +629,7 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
             scratch.items.truncate(start);
             return;
         };
-        let (left_cell, right_cell) = split_cell(&cell, split.axis, split.pos);
+        let (left_cell, right_cell) = cell.split_at(split.axis, split.pos);
         // Right items first, then left ones: the left child is built first and, once built,
         // leaves the right child's items at the end of the buffer.
         let end = scratch.items.len();
@@ -769,7 +768,7 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
     fn split(&self, node: Pending, split: &SplitChoice) -> (Pending, Pending) {
         let n = node.prims.len();
         let side = classify(&node.events[split.axis], n, split);
-        let (left_cell, right_cell) = split_cell(&node.cell, split.axis, split.pos);
+        let (left_cell, right_cell) = node.cell.split_at(split.axis, split.pos);
         let mut left = Pending {
             cell: left_cell,
             prims: Vec::new(),
@@ -1009,7 +1008,7 @@ mod tests {
             return;
         };
         let (k, s) = (split.axis, split.pos);
-        let (left_cell, right_cell) = split_cell(&cell, k, s);
+        let (left_cell, right_cell) = cell.split_at(k, s);
         let (mut left, mut right) = (Vec::new(), Vec::new());
         for (i, b) in items {
             let (lo, hi) = (event_pos(b.min[k]), event_pos(b.max[k]));

@@ -22,9 +22,7 @@ pub trait PrimitiveSet: Sync {
     /// [`PrimitiveSet::clipped_bounds`] for both halves of `cell` split at `pos` on axis `k`,
     /// for a primitive that straddles the plane (see [`Primitive::split_bounds`]).
     fn split_bounds(&self, i: u32, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
-        let (mut below, mut above) = (*cell, *cell);
-        below.max[k] = pos;
-        above.min[k] = pos;
+        let (below, above) = cell.split_at(k, pos);
         (
             self.clipped_bounds(i, &below),
             self.clipped_bounds(i, &above),

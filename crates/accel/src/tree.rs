@@ -263,15 +263,6 @@ pub(crate) fn bounded_items<S: super::PrimitiveSet + ?Sized>(
     (items, bounds)
 }
 
-/// Splits `cell` at `split` on axis `k` into its left (below) and right (above) halves.
-#[inline]
-pub(crate) fn split_cell(cell: &Aabb, k: usize, split: Real) -> (Aabb, Aabb) {
-    let (mut left, mut right) = (*cell, *cell);
-    left.max[k] = split;
-    right.min[k] = split;
-    (left, right)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

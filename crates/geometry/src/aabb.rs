@@ -54,6 +54,15 @@ impl Aabb {
         }
     }
 
+    /// The two halves of the box cut by the plane `axis k = pos`: below, above.
+    #[inline]
+    pub fn split_at(&self, k: usize, pos: Real) -> (Aabb, Aabb) {
+        let (mut below, mut above) = (*self, *self);
+        below.max[k] = pos;
+        above.min[k] = pos;
+        (below, above)
+    }
+
     /// Edge lengths (zero or negative for flat or empty boxes).
     #[inline]
     pub fn extent(&self) -> Vec3 {

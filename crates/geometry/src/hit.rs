@@ -108,9 +108,7 @@ pub trait Primitive {
     /// (below, above): what a build needs for a primitive that straddles the plane. Primitives
     /// that clip can do both halves for less than twice one.
     fn split_bounds(&self, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
-        let (mut below, mut above) = (*cell, *cell);
-        below.max[k] = pos;
-        above.min[k] = pos;
+        let (below, above) = cell.split_at(k, pos);
         (self.clipped_bounds(&below), self.clipped_bounds(&above))
     }
 

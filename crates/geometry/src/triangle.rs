@@ -261,17 +261,13 @@ impl Triangle {
             Some(b) => widen_by_ulps(b).intersection(tight),
         }
     }
-}
 
-impl Triangle {
     /// [`Triangle::clip_to`] for both halves of `cell` split at `pos` on axis `k`: the
     /// triangle is clipped to the cell once and the polygon cut at the plane, rather than
     /// clipped to each half from the start. The planes are those `clip_to` uses for each half
     /// (the cell's, widened), so the bounds are as conservative.
     pub fn split_to(&self, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
-        let (mut below, mut above) = (*cell, *cell);
-        below.max[k] = pos;
-        above.min[k] = pos;
+        let (below, above) = cell.split_at(k, pos);
         let own = self.bounds();
         let (tight_below, tight_above) = (own.intersection(below), own.intersection(above));
         if tight_below.is_empty() || tight_above.is_empty() {
