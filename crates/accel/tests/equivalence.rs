@@ -343,9 +343,7 @@ proptest! {
         let brute = Accel::build(AccelKind::None, &s);
         let trees = accels(&s);
         for (i, f, d) in pick {
-            let t = s.tris[i.index(s.tris.len())];
-            let target = t.v[0] + (t.v[1] - t.v[0]) * f;
-            let r = Ray::new(target - d * 3.0, d);
+            let r = ray_through_edge(&s.tris[i.index(s.tris.len())], f, d);
             check(&s, &trees, &brute, &r, Real::INFINITY)?;
         }
     }
@@ -480,6 +478,23 @@ fn double_precision_packets_match_brute_force() {
     assert!(checked > 500, "{checked} hits checked");
 }
 
+/// The ray along `d` through the point at fraction `f` of the edge `v0 v1` of `t`, starting
+/// three units before it (the construction of `rays_through_vertices_and_edges`).
+fn ray_through_edge(t: &Triangle, f: Real, d: Vec3) -> Ray {
+    let target = t.v[0] + (t.v[1] - t.v[0]) * f;
+    Ray::new(target - d * 3.0, d)
+}
+
+/// A scene of the one triangle `t`, and brute force over it.
+fn one_triangle(t: Triangle) -> (Mixed, Accel) {
+    let s = Mixed {
+        tris: vec![t],
+        spheres: vec![],
+    };
+    let brute = Accel::build(AccelKind::None, &s);
+    (s, brute)
+}
+
 /// A sliver (three nearly collinear vertices in the plane x = 0) hit near a vertex: the sheared
 /// edge functions of the watertight test cancel, and its `t` was 1e-4 short of the plane, so
 /// the trees (which clip the ray to the triangle's flat box at x = 0) disagreed with brute force
@@ -491,13 +506,12 @@ fn a_sliver_hit_is_where_the_ray_meets_its_plane() {
         Vec3::new(0.0, 1.6276997, 2.3255136),
         Vec3::new(0.0, 3.0, 0.0),
     );
-    let s = Mixed {
-        tris: vec![t],
-        spheres: vec![],
-    };
-    let d = Vec3::new(0.49493566, 0.6491948, -0.0061453413);
-    let r = Ray::new(t.v[0] + (t.v[1] - t.v[0]) * 0.0639638 - d * 3.0, d);
-    let brute = Accel::build(AccelKind::None, &s);
+    let r = ray_through_edge(
+        &t,
+        0.0639638,
+        Vec3::new(0.49493566, 0.6491948, -0.0061453413),
+    );
+    let (s, brute) = one_triangle(t);
     let h = brute
         .nearest(&s, &r, Real::INFINITY)
         .expect("the ray hits the sliver");
@@ -520,13 +534,12 @@ fn a_collinear_triangle_is_never_hit() {
         Vec3::new(0.5, 1.5, 1.5),
         Vec3::new(0.5, 0.0, 1.5),
     );
-    let s = Mixed {
-        tris: vec![t],
-        spheres: vec![],
-    };
-    let d = Vec3::new(-0.084151775, 0.9316256, 0.093769215);
-    let r = Ray::new(t.v[0] + (t.v[1] - t.v[0]) * 0.9346194 - d * 3.0, d);
-    let brute = Accel::build(AccelKind::None, &s);
+    let r = ray_through_edge(
+        &t,
+        0.9346194,
+        Vec3::new(-0.084151775, 0.9316256, 0.093769215),
+    );
+    let (s, brute) = one_triangle(t);
     assert_eq!(brute.nearest(&s, &r, Real::INFINITY), None);
     check(&s, &accels(&s), &brute, &r, Real::INFINITY).unwrap();
 }
