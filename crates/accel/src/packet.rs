@@ -82,8 +82,7 @@ struct PacketFrame {
 impl PacketFrame {
     /// `RayFrame::new` for every lane.
     fn new(tree: &Tree, packet: &RayPacket) -> Self {
-        let inv_dir =
-            [0, 1, 2].map(|a| Lanes::from_array(packet.rays.each_ref().map(|r| r.inv_dir[a])));
+        let inv_dir = packet.inv_dir;
         // `Vec3::max_element` of the absolute values: `x.max(y.max(z))`.
         let abs_max = |v: &[Lanes; 3]| v[0].abs().max(v[1].abs().max(v[2].abs()));
         let tau = Lanes::splat(REL_TOL) * (abs_max(&packet.origin) + Lanes::splat(tree.scale));
@@ -153,15 +152,31 @@ impl PacketFrame {
     }
 }
 
-/// Which lanes enter which child at an inner node (`RayFrame::classify`'s first part).
+/// Which lanes enter which child at an inner node (`RayFrame::classify`'s first part). The
+/// masks only crossing needs are computed when the packet crosses, off the path of the steps
+/// that stay on one side.
 struct Sides {
     left: LaneMask,
     right: LaneMask,
+    /// Each lane's entry and exit coordinates on the split axis, and the split.
+    a: Lanes,
+    b: Lanes,
+    s: Lanes,
+}
+
+impl Sides {
     /// Lanes whose whole segment lies within `tau` of the plane (they enter both children
     /// with their interval unchanged).
-    in_plane: LaneMask,
+    #[inline(always)]
+    fn in_plane(&self, pf: &PacketFrame) -> LaneMask {
+        (self.a - self.s).abs().le(pf.tau) & (self.b - self.s).abs().le(pf.tau)
+    }
+
     /// Lanes whose segment runs from left to right (entry coordinate below the exit's).
-    to_right: LaneMask,
+    #[inline(always)]
+    fn to_right(&self) -> LaneMask {
+        self.a.lt(self.b)
+    }
 }
 
 #[inline(always)]
@@ -179,19 +194,22 @@ fn sides(
     Sides {
         left: mask & (a.le(hi) | b.le(hi)),
         right: mask & (a.ge(lo) | b.ge(lo)),
-        in_plane: (a - s).abs().le(pf.tau) & (b - s).abs().le(pf.tau),
-        to_right: a.lt(b),
+        a,
+        b,
+        s,
     }
 }
 
 /// The intervals of the crossing lanes in the two children, `RayFrame::classify`'s `Cross`
-/// case for every lane (other lanes keep `entry` and `exit`): `(left entry, left exit, right
-/// entry, right exit)`.
+/// case for every lane (other lanes of `mask` keep `entry` and `exit`; lanes outside it are
+/// never read): `(left entry, left exit, right entry, right exit)`.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn crossings(
     pf: &PacketFrame,
     k: usize,
     split: Real,
+    mask: LaneMask,
     cross_to_right: LaneMask,
     cross_to_left: LaneMask,
     entry: &Points,
@@ -202,6 +220,14 @@ fn crossings(
     let err = Lanes::splat(REL_TOL) * t.abs() + pf.tau * inv.abs();
     let near_points = pf.points_on_plane((t + err).min(exit.t), k, split);
     let far_points = pf.points_on_plane((t - err).max(entry.t), k, split);
+    // A coherent packet mostly crosses as one: every lane of `mask` the same way, and then no
+    // lane keeps its old point.
+    if cross_to_right == mask {
+        return [*entry, near_points, far_points, *exit];
+    }
+    if cross_to_left == mask {
+        return [far_points, *exit, *entry, near_points];
+    }
     let pick = |m: LaneMask, yes: &Points, no: &Points| Points {
         t: Lanes::select(m, yes.t, no.t),
         p: [0, 1, 2].map(|q| Lanes::select(m, yes.p[q], no.p[q])),
@@ -309,6 +335,10 @@ struct AnyHit {
     t_max: Lanes,
     /// Per lane, a primitive not to test (`SKIP_NONE`: none).
     skip: [u32; LANES],
+    /// The range of the skipped primitives (empty when none is): one compare per primitive
+    /// rules most of them out.
+    skip_min: u32,
+    skip_max: u32,
     hit: [Option<u32>; LANES],
 }
 
@@ -324,8 +354,10 @@ impl PacketVisitor for AnyHit {
         let mut open = mask;
         for &i in indices {
             let mut lanes = open;
-            for (l, &s) in self.skip.iter().enumerate() {
-                lanes &= !(((s == i) as LaneMask) << l);
+            if (self.skip_min..=self.skip_max).contains(&i) {
+                for (l, &s) in self.skip.iter().enumerate() {
+                    lanes &= !(((s == i) as LaneMask) << l);
+                }
             }
             if lanes == 0 {
                 continue;
@@ -361,7 +393,7 @@ thread_local! {
 fn walk<S, V>(
     tree: &Tree,
     prims: &S,
-    rays: &[Ray; LANES],
+    packet: &RayPacket,
     t_max: &[Real; LANES],
     active: LaneMask,
     visitor: &mut V,
@@ -369,17 +401,18 @@ fn walk<S, V>(
     S: PrimitiveSet + ?Sized,
     V: PacketVisitor,
 {
-    let packet = RayPacket::new(rays, active & ALL_LANES);
-    let pf = PacketFrame::new(tree, &packet);
+    let pf = PacketFrame::new(tree, packet);
     let (mask, entry, exit) = pf.root_interval(tree, t_max, active);
     if mask == 0 {
         return;
     }
     // The permutation shared by the lanes that remain.
-    let packet = if mask == active & ALL_LANES {
+    let narrowed;
+    let packet = if mask == packet.active & ALL_LANES {
         packet
     } else {
-        packet.narrowed(mask)
+        narrowed = packet.narrowed(mask);
+        &narrowed
     };
     let start = Frame {
         node: 0,
@@ -388,10 +421,10 @@ fn walk<S, V>(
         exit,
     };
     STACK.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut stack) => walk_from(tree, prims, &packet, &pf, start, visitor, &mut stack),
+        Ok(mut stack) => walk_from(tree, prims, packet, &pf, start, visitor, &mut stack),
         Err(_) => {
             let mut stack = [empty_frame(); STACK_SIZE];
-            walk_from(tree, prims, &packet, &pf, start, visitor, &mut stack)
+            walk_from(tree, prims, packet, &pf, start, visitor, &mut stack)
         }
     });
 }
@@ -429,8 +462,9 @@ fn walk_from<S, V>(
                 (true, false) => (node_index, mask) = (left, s.left),
                 (false, true) => (node_index, mask) = (right, s.right),
                 (true, true) => {
-                    let cross = s.left & s.right & !s.in_plane;
-                    let (cross_to_right, cross_to_left) = (cross & s.to_right, cross & !s.to_right);
+                    let cross = s.left & s.right & !s.in_plane(pf);
+                    let to_right = s.to_right();
+                    let (cross_to_right, cross_to_left) = (cross & to_right, cross & !to_right);
                     // The child nearer for most crossing lanes first.
                     let right_first = lane_count(cross_to_left) > lane_count(cross_to_right);
                     let (near, far) = if right_first {
@@ -446,8 +480,16 @@ fn walk_from<S, V>(
                             exit,
                         };
                     } else {
-                        let [le, lx, re, rx] =
-                            crossings(pf, k, split, cross_to_right, cross_to_left, &entry, &exit);
+                        let [le, lx, re, rx] = crossings(
+                            pf,
+                            k,
+                            split,
+                            mask,
+                            cross_to_right,
+                            cross_to_left,
+                            &entry,
+                            &exit,
+                        );
                         let ((ne, nx), (fe, fx)) = if right_first {
                             ((re, rx), (le, lx))
                         } else {
@@ -510,7 +552,8 @@ impl Tree {
             u: zero,
             v: zero,
         };
-        walk(self, prims, rays, t_max, active, &mut v);
+        let packet = RayPacket::new(rays, active & ALL_LANES);
+        walk(self, prims, &packet, t_max, active, &mut v);
         v.hits()
     }
 
@@ -525,12 +568,30 @@ impl Tree {
         active: LaneMask,
         skip: &[u32; LANES],
     ) -> [Option<u32>; LANES] {
+        let packet = RayPacket::new(rays, active & ALL_LANES);
+        self.occluder_of_packet(prims, &packet, t_max, active, skip)
+    }
+
+    /// [`Tree::occluder_packet`] for a packet made from lanes ([`RayPacket::from_lanes`]);
+    /// `active` must be a subset of the packet's own lanes.
+    pub fn occluder_of_packet<S: PrimitiveSet + ?Sized>(
+        &self,
+        prims: &S,
+        packet: &RayPacket,
+        t_max: &[Real; LANES],
+        active: LaneMask,
+        skip: &[u32; LANES],
+    ) -> [Option<u32>; LANES] {
+        debug_assert_eq!(active & !packet.active & ALL_LANES, 0);
+        let skipped = || skip.iter().filter(|&&s| s != crate::SKIP_NONE);
         let mut v = AnyHit {
             t_max: Lanes::from_array(*t_max),
             skip: *skip,
+            skip_min: skipped().copied().min().unwrap_or(u32::MAX),
+            skip_max: skipped().copied().max().unwrap_or(0),
             hit: [None; LANES],
         };
-        walk(self, prims, rays, t_max, active, &mut v);
+        walk(self, prims, packet, t_max, active, &mut v);
         v.hit
     }
 }

@@ -1,4 +1,4 @@
-use super::geo::{Hit, Ray, Real};
+use super::geo::{Hit, Ray, RayPacket, Real};
 use super::{BruteForce, BspTree, Counter, KdTree, NoCount, PrimitiveSet, Tree};
 use super::{LaneMask, LANES};
 use crate::{AccelKind, AccelParams, TreeStats};
@@ -167,6 +167,33 @@ impl Accel {
             }),
             Accel::Bsp(t) => t.tree().occluder_packet(prims, rays, t_max, active, skip),
             Accel::Kd(t) => t.tree().occluder_packet(prims, rays, t_max, active, skip),
+        }
+    }
+
+    /// [`Accel::occluder_packet`] for a packet made from lanes
+    /// ([`RayPacket::from_lanes`](super::geo::RayPacket::from_lanes)); `active` must be a subset
+    /// of the packet's own lanes.
+    #[inline]
+    pub fn occluder_of_packet<S: PrimitiveSet + ?Sized>(
+        &self,
+        prims: &S,
+        packet: &RayPacket,
+        t_max: &[Real; LANES],
+        active: LaneMask,
+        skip: &[u32; LANES],
+    ) -> [Option<u32>; LANES] {
+        match self {
+            Accel::None(b) => std::array::from_fn(|l| {
+                (active >> l & 1 != 0)
+                    .then(|| b.occluder(prims, &packet.ray(l), t_max[l], skip[l], &mut NoCount))
+                    .flatten()
+            }),
+            Accel::Bsp(t) => t
+                .tree()
+                .occluder_of_packet(prims, packet, t_max, active, skip),
+            Accel::Kd(t) => t
+                .tree()
+                .occluder_of_packet(prims, packet, t_max, active, skip),
         }
     }
 }

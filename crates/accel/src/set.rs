@@ -44,7 +44,7 @@ pub trait PrimitiveSet: Sync {
     ) -> PacketHits {
         let t_max = t_max.to_array();
         PacketHits::per_lane(mask, |l| {
-            self.intersect(i, &packet.rays[l], t_max[l])
+            self.intersect(i, &packet.ray(l), t_max[l])
                 .map(|h| PrimHit {
                     t: h.t,
                     u: h.u,

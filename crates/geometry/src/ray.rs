@@ -75,14 +75,21 @@ impl Ray {
     }
 }
 
-/// Four rays traced together, with the lane constants of the watertight triangle test when
-/// the active rays share its axis permutation (as coherent rays do).
+/// Four rays traced together, lane by lane per axis, with the lane constants of the watertight
+/// triangle test when the active rays share its axis permutation (as coherent rays do).
+///
+/// A lane's [`Ray`] is not stored: [`RayPacket::ray`] rebuilds it, bit for bit, from its origin,
+/// direction and inverse direction, for the rare test that needs it alone. So a packet can be
+/// made from four rays ([`RayPacket::new`]) or straight from lanes computed four at a time
+/// ([`RayPacket::from_lanes`]), without going through four `Ray`s.
 #[derive(Clone, Copy, Debug)]
-pub struct RayPacket<'a> {
-    pub rays: &'a [Ray; 4],
-    /// The rays' origins and directions, per axis.
+pub struct RayPacket {
+    /// The rays' origins, directions and inverse directions, per axis.
     pub origin: [Lanes; 3],
     pub dir: [Lanes; 3],
+    pub inv_dir: [Lanes; 3],
+    /// The lanes `sheared` was made for.
+    pub active: Mask4,
     /// `None` when two active rays permute the axes differently: then each is tested alone.
     pub sheared: Option<ShearedLanes>,
 }
@@ -96,49 +103,156 @@ pub struct ShearedLanes {
     pub shear: [Lanes; 3],
 }
 
-impl<'a> RayPacket<'a> {
+impl RayPacket {
     /// The packet of `rays`, of which the lanes of `active` are traced.
-    pub fn new(rays: &'a [Ray; 4], active: Mask4) -> Self {
-        let o = rays.each_ref().map(|r| r.origin.to_array());
-        let d = rays.each_ref().map(|r| r.dir.to_array());
-        RayPacket {
-            rays,
-            origin: [0, 1, 2].map(|a| Lanes::from_array(o.map(|p| p[a]))),
-            dir: [0, 1, 2].map(|a| Lanes::from_array(d.map(|p| p[a]))),
-            sheared: ShearedLanes::of(rays, active),
-        }
+    pub fn new(rays: &[Ray; 4], active: Mask4) -> Self {
+        let lanes = |f: fn(&Ray) -> Vec3| {
+            let v = rays.each_ref().map(|r| f(r).to_array());
+            [0, 1, 2].map(|a| Lanes::from_array(v.map(|p| p[a])))
+        };
+        Self::from_lanes(
+            lanes(|r| r.origin),
+            lanes(|r| r.dir),
+            lanes(|r| r.inv_dir),
+            active,
+        )
+    }
+
+    /// The packet of the rays `origin + t dir` with `inv_dir = 1 / dir` (lane by lane, as
+    /// [`Ray::with_inverse`] requires), of which the lanes of `active` are traced.
+    #[inline]
+    pub fn from_lanes(
+        origin: [Lanes; 3],
+        dir: [Lanes; 3],
+        inv_dir: [Lanes; 3],
+        active: Mask4,
+    ) -> Self {
+        let mut p = RayPacket {
+            origin,
+            dir,
+            inv_dir,
+            active,
+            sheared: None,
+        };
+        p.sheared = ShearedLanes::of(&p, active);
+        p
     }
 
     /// The packet with only the lanes of `active` (a subset of its own) left to trace: the
     /// shared permutation is that of the remaining lanes.
     pub fn narrowed(self, active: Mask4) -> Self {
         RayPacket {
-            sheared: ShearedLanes::of(self.rays, active),
+            active,
+            sheared: ShearedLanes::of(&self, active),
             ..self
         }
+    }
+
+    /// Lane `l`'s ray: the [`Ray`] it was made from, bit for bit.
+    #[inline]
+    pub fn ray(&self, l: usize) -> Ray {
+        let at = |v: &[Lanes; 3]| Vec3::from_array(v.map(|c| c.to_array()[l]));
+        Ray::with_inverse(at(&self.origin), at(&self.dir), at(&self.inv_dir))
     }
 }
 
 impl ShearedLanes {
     /// The lane constants of the watertight test, when the rays of `active` share its axis
-    /// permutation.
-    fn of(rays: &[Ray; 4], active: Mask4) -> Option<Self> {
-        let first = (active.trailing_zeros() as usize).min(3);
-        let k = [rays[first].kx, rays[first].ky, rays[first].kz];
-        let shared = (0..4)
-            .filter(|l| active >> l & 1 != 0)
-            .all(|l| [rays[l].kx, rays[l].ky, rays[l].kz] == k);
-        shared.then(|| {
-            let o = rays.each_ref().map(|r| r.origin.to_array());
-            ShearedLanes {
-                k,
-                origin: k.map(|a| Lanes::from_array(o.map(|p| p[a]))),
-                shear: [
-                    Lanes::from_array(rays.each_ref().map(|r| r.sx)),
-                    Lanes::from_array(rays.each_ref().map(|r| r.sy)),
-                    Lanes::from_array(rays.each_ref().map(|r| r.sz)),
-                ],
-            }
+    /// permutation: [`Ray::with_inverse`]'s choice and constants, four lanes at a time.
+    #[inline]
+    fn of(p: &RayPacket, active: Mask4) -> Option<Self> {
+        let active = active & 0b1111;
+        let [ax, ay, az] = p.dir.map(Lanes::abs);
+        // `kz`: x when |x| is largest, else y when |y| >= |z|, else z; ties as the scalar test.
+        let x_largest = ax.ge(ay) & ax.ge(az);
+        let y_largest = !x_largest & ay.ge(az);
+        let kz = if x_largest & active == active {
+            0
+        } else if y_largest & active == active {
+            1
+        } else if (x_largest | y_largest) & active == 0 {
+            2
+        } else {
+            return None;
+        };
+        let negative = p.dir[kz].lt(Lanes::splat(0.0)) & active;
+        let mut kx = (kz + 1) % 3;
+        let mut ky = (kx + 1) % 3;
+        if negative == active && active != 0 {
+            std::mem::swap(&mut kx, &mut ky);
+        } else if negative != 0 {
+            return None;
+        }
+        let sz = p.inv_dir[kz];
+        Some(ShearedLanes {
+            k: [kx, ky, kz],
+            origin: [p.origin[kx], p.origin[ky], p.origin[kz]],
+            shear: [p.dir[kx] * sz, p.dir[ky] * sz, sz],
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::single::{Ray, RayPacket, Vec3};
+    use proptest::prelude::*;
+
+    /// Every field of a ray, as bits.
+    fn bits(r: &Ray) -> ([u32; 9], [usize; 3], [u32; 3]) {
+        let v = [r.origin, r.dir, r.inv_dir].map(|v| v.to_array().map(f32::to_bits));
+        (
+            [v[0], v[1], v[2]].concat().try_into().unwrap(),
+            [r.kx, r.ky, r.kz],
+            [r.sx, r.sy, r.sz].map(f32::to_bits),
+        )
+    }
+
+    /// Components that tie in magnitude, change sign or vanish, where the permutation's choice
+    /// is decided by its tie rules.
+    fn component() -> impl Strategy<Value = f32> {
+        prop_oneof![
+            Just(1.0f32),
+            Just(-1.0),
+            Just(0.0),
+            Just(-0.0),
+            Just(0.5),
+            -2.0f32..2.0
+        ]
+    }
+
+    proptest! {
+        /// A lane's ray is the ray the packet was made from, field for field, and the shared
+        /// permutation is there exactly when the active rays share theirs, with their constants.
+        #[test]
+        fn lanes_rebuild_their_rays_and_share_their_permutation(
+            d in prop::array::uniform4(prop::array::uniform3(component())),
+            o in prop::array::uniform4(prop::array::uniform3(-5.0f32..5.0)),
+            active in 0u32..16,
+        ) {
+            let rays: [Ray; 4] = std::array::from_fn(|l| {
+                let dir = Vec3::from(d[l]);
+                Ray::new(Vec3::from(o[l]), if dir == Vec3::ZERO { Vec3::X } else { dir })
+            });
+            let packet = RayPacket::new(&rays, active);
+            for (l, ray) in rays.iter().enumerate() {
+                prop_assert_eq!(bits(&packet.ray(l)), bits(ray));
+            }
+            let lanes: Vec<usize> = (0..4).filter(|l| active >> l & 1 != 0).collect();
+            let k = |r: &Ray| [r.kx, r.ky, r.kz];
+            let shared = lanes.iter().all(|&l| k(&rays[l]) == k(&rays[lanes.first().copied().unwrap_or(0)]));
+            prop_assert_eq!(packet.sheared.is_some(), shared || lanes.is_empty());
+            if let (Some(s), Some(&first)) = (packet.sheared, lanes.first()) {
+                prop_assert_eq!(s.k, k(&rays[first]));
+                for &l in &lanes {
+                    let r = &rays[l];
+                    let at = |v: &[crate::single::Lanes; 3]| v.map(|c| c.to_array()[l].to_bits());
+                    prop_assert_eq!(at(&s.shear), [r.sx, r.sy, r.sz].map(f32::to_bits));
+                    prop_assert_eq!(at(&s.origin), [r.kx, r.ky, r.kz].map(|a| r.origin[a].to_bits()));
+                }
+                // Narrowed to one lane, the permutation is that lane's.
+                let one = packet.narrowed(1 << first);
+                prop_assert_eq!(one.sheared.map(|s| s.k), Some(k(&rays[first])));
+            }
+        }
     }
 }

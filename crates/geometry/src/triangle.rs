@@ -108,7 +108,7 @@ impl Triangle {
         // (Only for the rare lanes that need it: no per-test unpacking of `t_max`.)
         let one_by_one = |lanes: Mask4| {
             let limits = t_max.to_array();
-            PacketHits::per_lane(lanes, |l| self.intersect_watertight(&p.rays[l], limits[l]))
+            PacketHits::per_lane(lanes, |l| self.intersect_watertight(&p.ray(l), limits[l]))
         };
         match &p.sheared {
             Some(sheared) => {

@@ -2,7 +2,7 @@
 //! reflection, following the peers' shading (`embree_whitted.c`, `nff2pov.py`) term for term.
 
 use super::acc::{Accel, Counter, LaneMask, PrimitiveSet, LANES};
-use super::geo::{offset_ray_origin, Hit, Lanes, Ray, Real, Vec3};
+use super::geo::{offset_ray_origin, Hit, Lanes, Ray, RayPacket, Real, Vec3};
 use super::{Camera, PointLight, SurfacePoint, World};
 use crate::stats::{ByKind, Tally};
 use crate::{Color, Settings};
@@ -175,7 +175,7 @@ impl<'a> Whitted<'a> {
                 tally.hits.shadow += 1;
                 continue;
             }
-            color += sh.lit(light, &ls);
+            color += sh.lit(light, ls.l, ls.ndl);
         }
         self.ambient_and_mirror(&sh, color, depth, tally, occluders)
     }
@@ -310,28 +310,30 @@ impl<'a> Whitted<'a> {
                 None => color[l] = w.background(),
             }
         }
-        let mut shadow: [Ray; LANES] = *rays;
-        let mut t_max = [0.0; LANES];
         let points = ShadingLanes::new(&shading);
         for (li, light) in w.lights().iter().enumerate() {
+            let samples = points.toward(light);
+            if samples.lit == 0 {
+                continue;
+            }
             let mut trace: LaneMask = 0;
             let mut cached: LaneMask = 0;
             let mut skip = [SKIP_NONE; LANES];
-            let samples = points.toward(light);
-            for l in 0..LANES {
-                let (Some(ls), Some(sh)) = (&samples[l], &shading[l]) else {
+            let slot = occluders
+                .as_deref()
+                .map_or(NO_OCCLUDER, |c| c[self.slot(0, li)]);
+            for (l, sh) in shading.iter().enumerate() {
+                let Some(sh) = sh.as_ref().filter(|_| samples.lit >> l & 1 != 0) else {
                     continue;
                 };
                 tally.rays.shadow += 1;
-                shadow[l] = ls.ray;
-                t_max[l] = ls.t_max;
-                skip[l] = sh.cannot_occlude(&ls.ray);
-                let slot = occluders
-                    .as_deref()
-                    .map_or(NO_OCCLUDER, |c| c[self.slot(0, li)]);
+                if samples.away >> l & 1 != 0 {
+                    skip[l] = sh.convex_prim;
+                }
                 if slot != NO_OCCLUDER
                     && slot != skip[l]
-                    && w.intersect(slot, &ls.ray, ls.t_max).is_some()
+                    && w.intersect(slot, &samples.packet.ray(l), samples.t_max[l])
+                        .is_some()
                 {
                     cached |= 1 << l;
                 } else {
@@ -340,7 +342,9 @@ impl<'a> Whitted<'a> {
             }
             let mut occluded = cached;
             if trace != 0 {
-                let found = self.accel.occluder_packet(w, &shadow, &t_max, trace, &skip);
+                let found =
+                    self.accel
+                        .occluder_of_packet(w, &samples.packet, &samples.t_max, trace, &skip);
                 for (l, f) in found.iter().enumerate() {
                     if let Some(p) = f {
                         occluded |= 1 << l;
@@ -356,14 +360,14 @@ impl<'a> Whitted<'a> {
                     }
                 }
             }
-            for l in 0..LANES {
-                let (Some(sh), Some(ls)) = (&shading[l], &samples[l]) else {
+            for (l, sh) in shading.iter().enumerate() {
+                let Some(sh) = sh.as_ref().filter(|_| samples.lit >> l & 1 != 0) else {
                     continue;
                 };
                 if occluded >> l & 1 != 0 {
                     tally.hits.shadow += 1;
                 } else {
-                    color[l] += sh.lit(light, ls);
+                    color[l] += sh.lit(light, samples.l[l], samples.ndl[l]);
                 }
             }
         }
@@ -423,7 +427,23 @@ struct ShadingLanes {
     live: LaneMask,
     position: [Lanes; 3],
     normal: [Lanes; 3],
+    geometric_normal: [Lanes; 3],
     origin: [Lanes; 3],
+}
+
+/// A light as seen from the shading points of a packet ([`ShadingLanes::toward`]).
+struct LightLanes {
+    /// Lanes the light reaches (`n·l > 0`): the lanes of `packet`.
+    lit: LaneMask,
+    /// Per lane, the direction `l` to the light and the cosine `n·l`.
+    l: [Vec3; LANES],
+    ndl: [Real; LANES],
+    /// The shadow rays, made straight from lanes, and where they end.
+    packet: RayPacket,
+    t_max: [Real; LANES],
+    /// Lanes whose shadow ray moves away from the tangent plane ([`Shading::cannot_occlude`]'s
+    /// test).
+    away: LaneMask,
 }
 
 impl ShadingLanes {
@@ -438,15 +458,17 @@ impl ShadingLanes {
             live: (0..LANES).fold(0, |m, l| m | (shading[l].is_some() as LaneMask) << l),
             position: gather(|sh| sh.surface.position),
             normal: gather(|sh| sh.surface.shading_normal),
+            geometric_normal: gather(|sh| sh.surface.geometric_normal),
             origin: gather(|sh| sh.origin),
         }
     }
 
     /// [`Shading::toward`] for every lane, with the same operations lane by lane (glam's
-    /// `normalize_or_zero`, `length`, `recip` and `Ray::new` spelled out), so the same samples;
-    /// the divisions and square roots, a good part of a shadow packet's cost, run four at once.
+    /// `normalize_or_zero`, `length`, `recip`, `dot` and `Ray::new` spelled out), so the same
+    /// samples and shadow rays; the divisions and square roots, a good part of a shadow
+    /// packet's cost, run four at once, and the rays go to the accelerator as lanes.
     #[inline]
-    fn toward(&self, light: &PointLight) -> [Option<LightSample>; LANES] {
+    fn toward(&self, light: &PointLight) -> LightLanes {
         let zero = Lanes::splat(0.0);
         let lp = light.position.to_array();
         let from_light = |p: &[Lanes; 3]| [0, 1, 2].map(|a| Lanes::splat(lp[a]) - p[a]);
@@ -460,32 +482,24 @@ impl ShadingLanes {
         let to_light = from_light(&self.origin);
         let dist = dot(&to_light, &to_light).sqrt();
         let lit = self.live & zero.lt(ndl) & zero.lt(dist);
-        let mut out = [None; LANES];
-        if lit == 0 {
-            return out;
-        }
         let dir = to_light.map(|c| c / dist);
         let inv_dir = dir.map(|c| Lanes::splat(1.0) / c);
-        let t_max = (dist * Lanes::splat(1.0 - SHADOW_SHORTEN)).to_array();
-        let vec = |v: &[Lanes; 3]| {
-            let [x, y, z] = v.map(Lanes::to_array);
-            std::array::from_fn::<Vec3, LANES, _>(|i| Vec3::new(x[i], y[i], z[i]))
-        };
-        let (l, origin, dir, inv_dir) = (vec(&l), vec(&self.origin), vec(&dir), vec(&inv_dir));
-        let ndl = ndl.to_array();
-        for (i, o) in out.iter_mut().enumerate() {
-            if lit >> i & 1 != 0 {
-                *o = Some(LightSample {
-                    l: l[i],
-                    ndl: ndl[i],
-                    ray: Ray::with_inverse(origin[i], dir[i], inv_dir[i]),
-                    t_max: t_max[i],
-                });
-            }
+        let away = lit & Lanes::splat(AWAY_FROM_PLANE).lt(dot(&self.geometric_normal, &dir));
+        let [x, y, z] = l.map(Lanes::to_array);
+        LightLanes {
+            lit,
+            l: std::array::from_fn(|i| Vec3::new(x[i], y[i], z[i])),
+            ndl: ndl.to_array(),
+            packet: RayPacket::from_lanes(self.origin, dir, inv_dir, lit),
+            t_max: (dist * Lanes::splat(1.0 - SHADOW_SHORTEN)).to_array(),
+            away,
         }
-        out
     }
 }
+
+/// A shadow ray whose direction `d` has `n_g·d` above this moves away from the tangent plane
+/// ([`Shading::cannot_occlude`]).
+const AWAY_FROM_PLANE: Real = 16.0 * Real::EPSILON;
 
 impl Shading<'_> {
     /// The primitive a shadow ray `ray` from here cannot hit, for the any-hit query to skip:
@@ -497,7 +511,7 @@ impl Shading<'_> {
     /// either way, tested.
     #[inline]
     fn cannot_occlude(&self, ray: &Ray) -> u32 {
-        if self.surface.geometric_normal.dot(ray.dir) > 16.0 * Real::EPSILON {
+        if self.surface.geometric_normal.dot(ray.dir) > AWAY_FROM_PLANE {
             self.convex_prim
         } else {
             SKIP_NONE
@@ -531,15 +545,16 @@ impl Shading<'_> {
         })
     }
 
-    /// What an unoccluded `light` adds: `I (Kd C (n·L) + Ks max(0, R·L)^shine)`.
+    /// What an unoccluded `light` adds, seen in direction `l` at cosine `ndl`:
+    /// `I (Kd C (n·L) + Ks max(0, R·L)^shine)`.
     #[inline]
-    fn lit(&self, light: &PointLight, ls: &LightSample) -> Color {
+    fn lit(&self, light: &PointLight, l: Vec3, ndl: Real) -> Color {
         let m = self.material;
         // Geometry in the build's precision, colour in f32.
-        let diffuse = m.color * (m.kd * ls.ndl as f32);
+        let diffuse = m.color * (m.kd * ndl as f32);
         let mut spec = 0.0;
         if m.ks > 0.0 {
-            let rl = self.refl.dot(ls.l);
+            let rl = self.refl.dot(l);
             if rl > 0.0 {
                 spec = m.ks * (rl as f32).powf(m.shine);
             }
