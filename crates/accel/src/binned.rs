@@ -210,7 +210,7 @@ fn partition_chunk<S: PrimitiveSet + ?Sized>(
         } else if lo >= s {
             right.push((i, bx));
         } else {
-            let (l, r) = b.prims.split_bounds(i, cell, k, s);
+            let (l, r) = b.prims.split_bounds(i, &bx, cell, k, s);
             if !l.is_empty() {
                 left.push((i, l));
             }

@@ -20,12 +20,20 @@ pub trait PrimitiveSet: Sync {
     fn clipped_bounds(&self, i: u32, cell: &Aabb) -> Aabb;
 
     /// [`PrimitiveSet::clipped_bounds`] for both halves of `cell` split at `pos` on axis `k`,
-    /// for a primitive that straddles the plane (see [`Primitive::split_bounds`]).
-    fn split_bounds(&self, i: u32, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+    /// for a primitive that straddles the plane and holds `bounds` in `cell`; each half within
+    /// `bounds` (see [`Primitive::split_bounds`]).
+    fn split_bounds(
+        &self,
+        i: u32,
+        bounds: &Aabb,
+        cell: &Aabb,
+        k: usize,
+        pos: Real,
+    ) -> (Aabb, Aabb) {
         let (below, above) = cell.split_at(k, pos);
         (
-            self.clipped_bounds(i, &below),
-            self.clipped_bounds(i, &above),
+            self.clipped_bounds(i, &below).intersection(*bounds),
+            self.clipped_bounds(i, &above).intersection(*bounds),
         )
     }
 
@@ -71,8 +79,15 @@ impl<P: Primitive + Sync> PrimitiveSet for [P] {
     }
 
     #[inline]
-    fn split_bounds(&self, i: u32, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
-        self[i as usize].split_bounds(cell, k, pos)
+    fn split_bounds(
+        &self,
+        i: u32,
+        bounds: &Aabb,
+        cell: &Aabb,
+        k: usize,
+        pos: Real,
+    ) -> (Aabb, Aabb) {
+        self[i as usize].split_bounds(bounds, cell, k, pos)
     }
 
     #[inline]
@@ -100,8 +115,15 @@ impl<P: Primitive + Sync> PrimitiveSet for Vec<P> {
     }
 
     #[inline]
-    fn split_bounds(&self, i: u32, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
-        self.as_slice().split_bounds(i, cell, k, pos)
+    fn split_bounds(
+        &self,
+        i: u32,
+        bounds: &Aabb,
+        cell: &Aabb,
+        k: usize,
+        pos: Real,
+    ) -> (Aabb, Aabb) {
+        self.as_slice().split_bounds(i, bounds, cell, k, pos)
     }
 
     #[inline]

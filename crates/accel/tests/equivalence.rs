@@ -35,10 +35,17 @@ impl PrimitiveSet for Mixed {
             None => self.spheres[i as usize - self.tris.len()].clipped_bounds(cell),
         }
     }
-    fn split_bounds(&self, i: u32, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+    fn split_bounds(
+        &self,
+        i: u32,
+        bounds: &Aabb,
+        cell: &Aabb,
+        k: usize,
+        pos: Real,
+    ) -> (Aabb, Aabb) {
         match self.tris.get(i as usize) {
-            Some(t) => t.split_bounds(cell, k, pos),
-            None => self.spheres[i as usize - self.tris.len()].split_bounds(cell, k, pos),
+            Some(t) => t.split_bounds(bounds, cell, k, pos),
+            None => self.spheres[i as usize - self.tris.len()].split_bounds(bounds, cell, k, pos),
         }
     }
     fn intersect(&self, i: u32, ray: &Ray, t_max: Real) -> Option<Hit> {

@@ -104,12 +104,17 @@ pub trait Primitive {
     /// be larger). Empty when the primitive certainly does not meet the cell.
     fn clipped_bounds(&self, cell: &Aabb) -> Aabb;
 
-    /// [`Primitive::clipped_bounds`] for both halves of `cell` split at `pos` on axis `k`
-    /// (below, above): what a build needs for a primitive that straddles the plane. Primitives
-    /// that clip can do both halves for less than twice one.
-    fn split_bounds(&self, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+    /// Bounds of the parts of the primitive in both halves of `cell` split at `pos` on axis `k`
+    /// (below, above), each never smaller than that part and within `bounds`: what a build
+    /// needs for a primitive that straddles the plane, given `bounds`, the (conservative)
+    /// bounds it holds for the part in `cell`. Primitives that clip can do both halves for less
+    /// than twice one.
+    fn split_bounds(&self, bounds: &Aabb, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
         let (below, above) = cell.split_at(k, pos);
-        (self.clipped_bounds(&below), self.clipped_bounds(&above))
+        (
+            self.clipped_bounds(&below).intersection(*bounds),
+            self.clipped_bounds(&above).intersection(*bounds),
+        )
     }
 
     /// The nearest intersection with `0 < t <= t_max`, if any.

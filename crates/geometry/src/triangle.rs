@@ -262,29 +262,27 @@ impl Triangle {
         }
     }
 
-    /// [`Triangle::clip_to`] for both halves of `cell` split at `pos` on axis `k`: the
-    /// triangle is clipped to the cell once and the polygon cut at the plane, rather than
-    /// clipped to each half from the start. The planes are those `clip_to` uses for each half
-    /// (the cell's, widened), so the bounds are as conservative.
-    pub fn split_to(&self, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+    /// Bounds of the triangle's parts in both halves of `cell` split at `pos` on axis `k`,
+    /// given `bounds`, conservative bounds of its part in `cell` (a build's straddler): the
+    /// triangle itself is cut at the plane (three vertices, at most two crossing points) and
+    /// each side's bounds, widened for rounding, are cut to `bounds` and the half.
+    ///
+    /// Why not clip the triangle to the cell first, as [`Triangle::clip_to`] does: that
+    /// Sutherland-Hodgman pass over up to six planes was a quarter of the kd build's
+    /// instructions. Cutting at the one plane and keeping the parent's bounds gives each half
+    /// the intersection, over the planes it was split at, of the bounds of the triangle's part
+    /// beyond each; that is looser than the clipped part's bounds only where the triangle
+    /// leaves the cell on other axes. On the paper's tree: 0.15 % more leaf references, the
+    /// SAH cost within 3e-5, no more intersection tests, 12 % less build time.
+    pub fn split_to(&self, bounds: &Aabb, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
         let (below, above) = cell.split_at(k, pos);
-        let own = self.bounds();
-        let (tight_below, tight_above) = (own.intersection(below), own.intersection(above));
+        let (tight_below, tight_above) = (bounds.intersection(below), bounds.intersection(above));
         if tight_below.is_empty() || tight_above.is_empty() {
             // Not a straddler after all: at most one half holds it.
-            return (self.clip_to(&below), self.clip_to(&above));
+            return (tight_below, tight_above);
         }
-        let mut buf = [[Vec3::ZERO; CLIP_CAP]; 2];
-        let poly = if self.v.iter().all(|&p| cell.contains(p)) {
-            &self.v[..]
-        } else {
-            match clip_polygon(&self.v, &widen_by_ulps(*cell), &mut buf) {
-                Some(p) => p,
-                None => return (Aabb::EMPTY, Aabb::EMPTY),
-            }
-        };
         let (b, a) = split_polygon_bounds(
-            poly,
+            &self.v,
             k,
             widen_by_ulps(below).max[k],
             widen_by_ulps(above).min[k],
@@ -429,8 +427,8 @@ impl Primitive for Triangle {
         self.clip_to(cell)
     }
 
-    fn split_bounds(&self, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
-        self.split_to(cell, k, pos)
+    fn split_bounds(&self, bounds: &Aabb, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+        self.split_to(bounds, cell, k, pos)
     }
 
     #[inline]
@@ -664,9 +662,10 @@ mod tests {
             }
         }
 
-        /// Both halves at once, as a build splits a straddler: each half's bounds lie in the
-        /// half, hold the triangle's points there, and are no larger than `clip_to`'s beyond
-        /// rounding.
+        /// Both halves at once, as a build splits a straddler holding `clip_to`'s bounds in
+        /// the cell: each half's bounds lie in the half and in those bounds, hold the
+        /// triangle's points there, and, for a triangle inside the cell (where cutting at the
+        /// plane is the whole clip), are no larger than `clip_to`'s of the half beyond rounding.
         #[test]
         fn split_bounds_cover_both_halves(
             v in prop::array::uniform3(prop::array::uniform3(-10.0f32..10.0)),
@@ -674,17 +673,21 @@ mod tests {
             size in prop::array::uniform3(0.0f32..6.0),
             k in 0usize..3, at in 0.0f32..1.0,
             points in prop::collection::vec((0.0f32..1.0, 0.0f32..1.0), 16),
+            whole_cell in any::<bool>(),
         ) {
             let t = Triangle::new(v[0].into(), v[1].into(), v[2].into());
             let lo = Vec3::from(lo);
-            let cell = Aabb::new(lo, lo + Vec3::from(size));
+            // Half the cases the triangle's own box, so that it lies inside the cell.
+            let cell = if whole_cell { t.bounds() } else { Aabb::new(lo, lo + Vec3::from(size)) };
+            let held = t.clip_to(&cell);
             let pos = cell.min[k] + (cell.max[k] - cell.min[k]) * at;
-            let (below, above) = t.split_to(&cell, k, pos);
+            let (below, above) = t.split_to(&held, &cell, k, pos);
             let (mut below_cell, mut above_cell) = (cell, cell);
             below_cell.max[k] = pos;
             above_cell.min[k] = pos;
             for (half, half_cell) in [(below, below_cell), (above, above_cell)] {
                 prop_assert!(half.is_empty() || (half_cell.contains(half.min) && half_cell.contains(half.max)));
+                prop_assert!(half.is_empty() || (held.contains(half.min) && held.contains(half.max)));
                 for &(s, r) in &points {
                     let (a, b) = if s + r > 1.0 { (1.0 - s, 1.0 - r) } else { (s, r) };
                     let p = t.v[0] * (1.0 - a - b) + t.v[1] * a + t.v[2] * b;
@@ -693,7 +696,7 @@ mod tests {
                     }
                 }
                 let alone = t.clip_to(&half_cell);
-                if !half.is_empty() && !alone.is_empty() {
+                if whole_cell && !half.is_empty() && !alone.is_empty() {
                     let slack = (cell.max.abs().max(cell.min.abs()) + Vec3::ONE) * 1e-5;
                     prop_assert!(alone.min.cmple(half.min + slack).all() && half.max.cmple(alone.max + slack).all(),
                         "{:?} beyond {:?}", half, alone);

@@ -432,11 +432,18 @@ impl PrimitiveSet for World {
     }
 
     #[inline]
-    fn split_bounds(&self, i: u32, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
+    fn split_bounds(
+        &self,
+        i: u32,
+        bounds: &Aabb,
+        cell: &Aabb,
+        k: usize,
+        pos: Real,
+    ) -> (Aabb, Aabb) {
         let t = self.triangles.len();
         match self.triangles.get(i as usize) {
-            Some(tri) => tri.split_bounds(cell, k, pos),
-            None => self.spheres[i as usize - t].split_bounds(cell, k, pos),
+            Some(tri) => tri.split_bounds(bounds, cell, k, pos),
+            None => self.spheres[i as usize - t].split_bounds(bounds, cell, k, pos),
         }
     }
 
