@@ -276,53 +276,132 @@ impl Triangle {
     /// SAH cost within 3e-5, no more intersection tests, 12 % less build time.
     pub fn split_to(&self, bounds: &Aabb, cell: &Aabb, k: usize, pos: Real) -> (Aabb, Aabb) {
         let (below, above) = cell.split_at(k, pos);
-        let (tight_below, tight_above) = (bounds.intersection(below), bounds.intersection(above));
+        let (tight_below, tight_above) = (
+            Growing::of(bounds).within(&below),
+            Growing::of(bounds).within(&above),
+        );
         if tight_below.is_empty() || tight_above.is_empty() {
             // Not a straddler after all: at most one half holds it.
             return (tight_below, tight_above);
         }
+        // The plane moved out as `widen_by_ulps` moves each half's far face.
+        let pad = |x: Real, y: Real| larger(x.abs(), y.abs()) * WIDEN + Real::MIN_POSITIVE;
         let (b, a) = split_polygon_bounds(
             &self.v,
             k,
-            widen_by_ulps(below).max[k],
-            widen_by_ulps(above).min[k],
+            below.max[k] + pad(below.min[k], below.max[k]),
+            above.min[k] - pad(above.min[k], above.max[k]),
         );
-        let side = |b: Aabb, tight: Aabb| {
-            if b.is_empty() {
-                Aabb::EMPTY
-            } else {
-                widen_by_ulps(b).intersection(tight)
-            }
-        };
-        (side(b, tight_below), side(a, tight_above))
+        (
+            b.widened_within(&tight_below),
+            a.widened_within(&tight_above),
+        )
     }
 }
 
 /// The bounds of the parts of the convex polygon `poly` with `p[k] <= below` and with
 /// `p[k] >= above`: one Sutherland-Hodgman step per side, in one pass, that keeps only the
 /// bounds. A crossing point keeps its computed `k` coordinate (not pinned to the plane): the
-/// caller widens the bounds and cuts them to the half anyway.
-fn split_polygon_bounds(poly: &[Vec3], k: usize, below: Real, above: Real) -> (Aabb, Aabb) {
-    let (mut lower, mut upper) = (Aabb::EMPTY, Aabb::EMPTY);
+/// caller widens the bounds and cuts them to the half anyway. The points are finite, so the
+/// bounds grow by plain compares (`Vec3::min`'s NaN rules cost more than the rest of the cut).
+fn split_polygon_bounds(poly: &[Vec3], k: usize, below: Real, above: Real) -> (Growing, Growing) {
+    let (mut lower, mut upper) = (Growing::EMPTY, Growing::EMPTY);
     let mut p = poly[poly.len() - 1];
     let mut pk = p[k];
     for &q in poly {
         let qk = q[k];
         if (pk <= below) != (qk <= below) {
-            lower = lower.grow(p + (q - p) * ((below - pk) / (qk - pk)));
+            lower.grow(p + (q - p) * ((below - pk) / (qk - pk)));
         }
         if qk <= below {
-            lower = lower.grow(q);
+            lower.grow(q);
         }
         if (pk >= above) != (qk >= above) {
-            upper = upper.grow(p + (q - p) * ((above - pk) / (qk - pk)));
+            upper.grow(p + (q - p) * ((above - pk) / (qk - pk)));
         }
         if qk >= above {
-            upper = upper.grow(q);
+            upper.grow(q);
         }
         (p, pk) = (q, qk);
     }
     (lower, upper)
+}
+
+/// The larger of two numbers that are not NaN, by one compare (`f32::max` also handles NaN).
+#[inline(always)]
+fn larger(x: Real, y: Real) -> Real {
+    if x > y {
+        x
+    } else {
+        y
+    }
+}
+
+/// The smaller of two numbers that are not NaN, by one compare.
+#[inline(always)]
+fn smaller(x: Real, y: Real) -> Real {
+    if x < y {
+        x
+    } else {
+        y
+    }
+}
+
+/// The relative pad of [`widen_by_ulps`].
+const WIDEN: Real = 8.0 * Real::EPSILON;
+
+/// Bounds of finite points (or of boxes of them), grown and cut by compares: the build's
+/// straddler split, where [`Aabb`]'s NaN-safe `min` and `max` cost more than the rest.
+struct Growing {
+    min: [Real; 3],
+    max: [Real; 3],
+}
+
+impl Growing {
+    const EMPTY: Growing = Growing {
+        min: [Real::INFINITY; 3],
+        max: [Real::NEG_INFINITY; 3],
+    };
+
+    #[inline(always)]
+    fn of(b: &Aabb) -> Self {
+        Growing {
+            min: b.min.to_array(),
+            max: b.max.to_array(),
+        }
+    }
+
+    #[inline(always)]
+    fn grow(&mut self, p: Vec3) {
+        for (a, x) in p.to_array().into_iter().enumerate() {
+            self.min[a] = smaller(x, self.min[a]);
+            self.max[a] = larger(x, self.max[a]);
+        }
+    }
+
+    /// `Aabb::intersection` with `cell`.
+    #[inline(always)]
+    fn within(mut self, cell: &Aabb) -> Aabb {
+        for a in 0..3 {
+            self.min[a] = larger(self.min[a], cell.min[a]);
+            self.max[a] = smaller(self.max[a], cell.max[a]);
+        }
+        Aabb::new(Vec3::from_array(self.min), Vec3::from_array(self.max))
+    }
+
+    /// `widen_by_ulps(self).intersection(*tight)`, or empty when no point was added.
+    #[inline(always)]
+    fn widened_within(mut self, tight: &Aabb) -> Aabb {
+        if !(self.min[0] <= self.max[0]) {
+            return Aabb::EMPTY;
+        }
+        for a in 0..3 {
+            let pad = larger(self.min[a].abs(), self.max[a].abs()) * WIDEN + Real::MIN_POSITIVE;
+            self.min[a] -= pad;
+            self.max[a] += pad;
+        }
+        self.within(tight)
+    }
 }
 
 /// Whether a triangle owns the edge with 2D (sheared) direction `(ex, ey)`, given the sign of its
@@ -338,7 +417,7 @@ fn owns_edge(ex: Real, ey: Real, sign: Real) -> bool {
 /// rounding of the clipping interpolation.
 fn widen_by_ulps(b: Aabb) -> Aabb {
     let mag = b.min.abs().max(b.max.abs());
-    let pad = mag * (8.0 * Real::EPSILON) + Vec3::splat(Real::MIN_POSITIVE);
+    let pad = mag * WIDEN + Vec3::splat(Real::MIN_POSITIVE);
     Aabb::new(b.min - pad, b.max + pad)
 }
 
