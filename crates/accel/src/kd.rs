@@ -93,9 +93,12 @@ impl AxisCost {
         let rk = f64::from(self.max - pos);
         let area_l = self.cap + lk * self.ring;
         let area_r = self.cap + rk * self.ring;
-        let cost = self.c_t + self.c_i_per_area * (area_l * n_l as f64 + area_r * n_r as f64);
-        let empty_side = (n_l == 0 && lk > 0.0) || (n_r == 0 && rk > 0.0);
-        if empty_side {
+        // Counts fit in u32 (primitive indices are u32), whose conversion to f64 is one
+        // instruction where usize's is several: the same value, for less.
+        let (n_l_f, n_r_f) = (f64::from(n_l as u32), f64::from(n_r as u32));
+        let cost = self.c_t + self.c_i_per_area * (area_l * n_l_f + area_r * n_r_f);
+        // Without the bonus (the default) the factor is 1 and the test is skipped.
+        if self.empty_factor != 1.0 && ((n_l == 0 && lk > 0.0) || (n_r == 0 && rk > 0.0)) {
             cost * self.empty_factor
         } else {
             cost
