@@ -84,6 +84,15 @@ pub struct AxisCost {
 }
 
 impl AxisCost {
+    /// A lower bound on [`AxisCost::split`] for `n` primitives, whatever the plane: each
+    /// primitive lies on at least one side, and each side's area is at least the cap's. (The
+    /// factor below 1 covers rounding, far above f64's.)
+    #[inline]
+    pub fn lower_bound(&self, n: usize) -> f64 {
+        let c = self.c_t + self.c_i_per_area * (self.cap * f64::from(n as u32));
+        c * self.empty_factor.min(1.0) * (1.0 - 1e-9)
+    }
+
     /// Cost of the plane at `pos` with `n_l` and `n_r` primitives on the two sides. The cell
     /// must have a positive surface area (flat cells are leaves), so the area ratios are finite,
     /// also when the cell is flat on some axis.
@@ -406,9 +415,13 @@ fn count_axis(
     // The cheapest candidate as one key compared without branches: the cost's order bits,
     // then the position's, then "planar right" after "planar left" (the sweep's first wins).
     let mut best_key = (u64::MAX, WideBits::MAX);
+    // A plane on the cell's face with nothing lying in it leaves one side empty and flat and
+    // the other the whole cell: it costs `C_T + C_I N`, more than a leaf, so it can neither be
+    // chosen nor beat a plane that would be (clipped straddlers put many bounds on the faces).
+    let (face_lo, face_hi) = (cell.min[k], cell.max[k]);
     for j in 0..items.len() {
         for (x, is_hi) in [(lo[j], false), (hi[j], true)] {
-            if is_hi && x == lo[j] {
+            if (is_hi && x == lo[j]) || (!any_flat && (x <= face_lo || x >= face_hi)) {
                 continue;
             }
             let (mut n_l, mut n_r, mut n_p) = (0u32, 0u32, 0u32);
@@ -711,6 +724,11 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
             if !(cell.max[k] > cell.min[k]) {
                 continue;
             }
+            // No plane across this axis could be worth it (a tiny cell, far from paying back its
+            // traversal step): none is looked for. The answer is the same; a leaf.
+            if !self.worth_cost(self.cost.axis(cell, k).lower_bound(n), cell, n) {
+                continue;
+            }
             if n <= self.count_below {
                 count_axis(&self.cost, cell, k, items, &mut best);
                 continue;
@@ -730,11 +748,17 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
     /// tree's cost: `(C_I N - cost) S(cell) / S(root)` is what the split saves per ray.
     #[inline]
     pub(crate) fn worth_splitting(&self, split: &SplitChoice, cell: &Aabb, n: usize) -> bool {
+        self.worth_cost(split.cost, cell, n)
+    }
+
+    /// [`Builder::worth_splitting`] for a plane of cost `cost` (monotone: a cheaper plane is
+    /// worth it whenever a dearer one is).
+    #[inline]
+    fn worth_cost(&self, cost: f64, cell: &Aabb, n: usize) -> bool {
         let leaf = self.cost.leaf(n);
-        split.cost < leaf
+        cost < leaf
             && (self.min_gain == 0.0
-                || (leaf - split.cost) * f64::from(cell.surface_area())
-                    > self.min_gain * self.root_area)
+                || (leaf - cost) * f64::from(cell.surface_area()) > self.min_gain * self.root_area)
     }
 
     pub(crate) fn node(&self, node: Pending, out: &mut Subtree) {
