@@ -80,7 +80,10 @@ macro_rules! geometry_in_precision {
 
         pub use aabb::Aabb;
         pub use hit::{Hit, PacketHits, PrimHit, Primitive};
-        pub use offset::{offset_ray_origin, HIT_POINT_REL_ERROR};
+        pub use offset::{
+            normalize_or_lanes, normalize_or_zero_lanes, offset_ray_origin,
+            offset_ray_origin_lanes, HIT_POINT_REL_ERROR,
+        };
         pub use ray::{Ray, RayPacket, ShearedLanes};
         pub use sphere::Sphere;
         pub use triangle::{clip_polygon_bounds, Triangle};

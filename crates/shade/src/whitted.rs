@@ -2,7 +2,9 @@
 //! reflection, following the peers' shading (`embree_whitted.c`, `nff2pov.py`) term for term.
 
 use super::acc::{Accel, Counter, LaneMask, PrimitiveSet, LANES};
-use super::geo::{offset_ray_origin, Hit, Lanes, Ray, RayPacket, Real, Vec3};
+use super::geo::{
+    offset_ray_origin, offset_ray_origin_lanes, Hit, Lanes, Ray, RayPacket, Real, Vec3,
+};
 use super::{Camera, PointLight, SurfacePoint, World};
 use crate::stats::{ByKind, Tally};
 use crate::{Color, Settings};
@@ -204,6 +206,49 @@ impl<'a> Whitted<'a> {
         }
     }
 
+    /// [`Whitted::shading`] for each lane with a hit, four lanes at a time where they hit
+    /// triangles ([`World::surface_lanes`], [`offset_ray_origin_lanes`]): the same frames, bit
+    /// for bit.
+    #[inline]
+    fn shading_lanes(
+        &self,
+        rays: &[Ray; LANES],
+        hits: &[Option<Hit>; LANES],
+    ) -> [Option<Shading<'a>>; LANES] {
+        let surfaces = self.world.surface_lanes(rays, hits);
+        if surfaces.iter().all(Option::is_none) {
+            return [None; LANES];
+        }
+        let lanes = |f: &dyn Fn(usize) -> Option<Vec3>| -> [Lanes; 3] {
+            let v: [[Real; 3]; LANES] =
+                std::array::from_fn(|l| f(l).map_or([0.0; 3], |p| p.to_array()));
+            [0, 1, 2].map(|a| Lanes::from_array(v.map(|p| p[a])))
+        };
+        let position = lanes(&|l| surfaces[l].map(|s| s.position));
+        let ng = lanes(&|l| surfaces[l].map(|s| s.geometric_normal));
+        let n = lanes(&|l| surfaces[l].map(|s| s.shading_normal));
+        let error = Lanes::from_array(surfaces.map(|s| s.map_or(0.0, |s| s.position_error)));
+        let origin = offset_ray_origin_lanes(position, ng, error);
+        // `ray.dir - n * (2.0 * ray.dir.dot(n))`.
+        let d = lanes(&|l| Some(rays[l].dir));
+        let twice = Lanes::splat(2.0) * ((d[0] * n[0] + d[1] * n[1]) + d[2] * n[2]);
+        let refl = [0, 1, 2].map(|a| d[a] - n[a] * twice).map(Lanes::to_array);
+        std::array::from_fn(|l| {
+            let (s, hit) = (surfaces[l]?, hits[l]?);
+            Some(Shading {
+                convex_prim: if self.world.convex_toward_normal(hit.prim, &s) {
+                    hit.prim
+                } else {
+                    SKIP_NONE
+                },
+                material: &self.world.materials()[s.material],
+                origin: origin[l],
+                refl: Vec3::new(refl[0][l], refl[1][l], refl[2][l]),
+                surface: s,
+            })
+        })
+    }
+
     /// `color` (the lights' sum) plus the ambient term and, for a mirror below `max_depth`,
     /// the reflected radiance.
     #[inline]
@@ -300,16 +345,17 @@ impl<'a> Whitted<'a> {
             .accel
             .nearest_packet(w, rays, &[Real::INFINITY; LANES], active);
         let mut color = [Color::ZERO; LANES];
-        let mut shading: [Option<Shading>; LANES] = [None; LANES];
+        let mut live = [None; LANES];
         for l in 0..LANES {
             if active >> l & 1 == 0 {
                 continue;
             }
             match count_hit(tally, 0, hits[l]) {
-                Some(hit) => shading[l] = Some(self.shading(&rays[l], &hit)),
+                Some(hit) => live[l] = Some(hit),
                 None => color[l] = w.background(),
             }
         }
+        let shading = self.shading_lanes(rays, &live);
         let points = ShadingLanes::new(&shading);
         for (li, light) in w.lights().iter().enumerate() {
             let samples = points.toward(light);
