@@ -544,6 +544,20 @@ impl Tree {
         t_max: &[Real; LANES],
         active: LaneMask,
     ) -> [Option<Hit>; LANES] {
+        let packet = RayPacket::new(rays, active & ALL_LANES);
+        self.nearest_of_packet(prims, &packet, t_max, active)
+    }
+
+    /// [`Tree::nearest_packet`] for a packet made from lanes ([`RayPacket::from_lanes`]);
+    /// `active` must be a subset of the packet's own lanes.
+    pub fn nearest_of_packet<S: PrimitiveSet + ?Sized>(
+        &self,
+        prims: &S,
+        packet: &RayPacket,
+        t_max: &[Real; LANES],
+        active: LaneMask,
+    ) -> [Option<Hit>; LANES] {
+        debug_assert_eq!(active & !packet.active & ALL_LANES, 0);
         let zero = Lanes::splat(0.0);
         let mut v = Nearest {
             found: 0,
@@ -552,8 +566,7 @@ impl Tree {
             u: zero,
             v: zero,
         };
-        let packet = RayPacket::new(rays, active & ALL_LANES);
-        walk(self, prims, &packet, t_max, active, &mut v);
+        walk(self, prims, packet, t_max, active, &mut v);
         v.hits()
     }
 

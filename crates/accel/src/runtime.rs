@@ -170,6 +170,28 @@ impl Accel {
         }
     }
 
+    /// [`Accel::nearest_packet`] for a packet made from lanes
+    /// ([`RayPacket::from_lanes`](super::geo::RayPacket::from_lanes)); `active` must be a subset
+    /// of the packet's own lanes.
+    #[inline]
+    pub fn nearest_of_packet<S: PrimitiveSet + ?Sized>(
+        &self,
+        prims: &S,
+        packet: &RayPacket,
+        t_max: &[Real; LANES],
+        active: LaneMask,
+    ) -> [Option<Hit>; LANES] {
+        match self {
+            Accel::None(b) => std::array::from_fn(|l| {
+                (active >> l & 1 != 0)
+                    .then(|| b.nearest(prims, &packet.ray(l), t_max[l], &mut NoCount))
+                    .flatten()
+            }),
+            Accel::Bsp(t) => t.tree().nearest_of_packet(prims, packet, t_max, active),
+            Accel::Kd(t) => t.tree().nearest_of_packet(prims, packet, t_max, active),
+        }
+    }
+
     /// [`Accel::occluder_packet`] for a packet made from lanes
     /// ([`RayPacket::from_lanes`](super::geo::RayPacket::from_lanes)); `active` must be a subset
     /// of the packet's own lanes.

@@ -1,6 +1,7 @@
 //! The pinhole camera, with the peers' conventions for pixel rays.
 
-use super::geo::{self, vec3_to_f64, Aabb, Ray, Real, Vec3};
+use super::acc::LaneMask;
+use super::geo::{self, vec3_to_f64, Aabb, Lanes, Ray, RayPacket, Real, Vec3};
 use crate::CameraError;
 
 /// The field of view used when a scene has no camera (degrees, vertical).
@@ -177,6 +178,48 @@ impl Camera {
         let d = (self.fwd + self.right * u + self.up * v).normalize();
         Ray::new(self.origin, d)
     }
+
+    /// The rays [`Camera::ray_at`] gives the pixels `(x + l % 2, y + l / 2)` of lane `l`, at the
+    /// same point of each, as a packet made straight from lanes: the same rays bit for bit
+    /// (the divisions, square root and reciprocals four at a time). An inactive lane repeats
+    /// pixel `(x, y)`.
+    pub fn packet_2x2(
+        &self,
+        (x, y): (u32, u32),
+        active: LaneMask,
+        dx: Real,
+        dy: Real,
+    ) -> RayPacket {
+        let pixel = |l: u32, along: u32, of: fn(u32) -> u32| {
+            (along + if active >> l & 1 != 0 { of(l) } else { 0 }) as Real
+        };
+        let px = Lanes::from_array(std::array::from_fn(|l| pixel(l as u32, x, |l| l % 2)));
+        let py = Lanes::from_array(std::array::from_fn(|l| pixel(l as u32, y, |l| l / 2)));
+        let two = Lanes::splat(2.0);
+        let u = (two * (px + Lanes::splat(dx)) / Lanes::splat(self.width as Real)
+            - Lanes::splat(1.0))
+            * Lanes::splat(self.half_w);
+        let v = (Lanes::splat(1.0)
+            - two * (py + Lanes::splat(dy)) / Lanes::splat(self.height as Real))
+            * Lanes::splat(self.half_h);
+        let (f, r, up) = (
+            self.fwd.to_array(),
+            self.right.to_array(),
+            self.up.to_array(),
+        );
+        let d = [0, 1, 2]
+            .map(|a| (Lanes::splat(f[a]) + Lanes::splat(r[a]) * u) + Lanes::splat(up[a]) * v);
+        // `normalize`: `d * (1 / |d|)`; then `recip`.
+        let rcp = Lanes::splat(1.0) / ((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]).sqrt();
+        let dir = d.map(|c| c * rcp);
+        let o = self.origin.to_array();
+        RayPacket::from_lanes(
+            o.map(Lanes::splat),
+            dir,
+            dir.map(|c| Lanes::splat(1.0) / c),
+            active,
+        )
+    }
 }
 
 #[cfg(test)]
@@ -200,6 +243,52 @@ mod tests {
         assert!(close(c.ray(3, 1).dir, want));
         assert_eq!(c.ray(3, 1).origin, Vec3::ZERO);
         assert!((c.ray(2, 1).dir.length() - 1.0).abs() < 1e-6);
+    }
+
+    /// A 2x2 packet's lanes are the pixels' rays, bit for bit, inactive lanes repeating the
+    /// block's first pixel, at any point of the pixels and for skewed views.
+    #[test]
+    fn packet_lanes_are_the_pixels_rays() {
+        let bits = |r: &Ray| [r.origin, r.dir, r.inv_dir].map(|v| v.to_array().map(Real::to_bits));
+        let cameras = [
+            Camera::look_at(
+                Vec3::new(4.5, 0.4, 2.0),
+                Vec3::new(0.0, 0.0, 1.5),
+                Vec3::Z,
+                45.0,
+                1024,
+                1024,
+            ),
+            Camera::look_at(
+                Vec3::new(1.0, 2.0, 3.0),
+                Vec3::new(-4.0, 0.5, 7.0),
+                Vec3::Z,
+                30.0,
+                33,
+                17,
+            ),
+            Camera::look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y, 90.0, 4, 2),
+        ];
+        for c in cameras.map(Result::unwrap) {
+            for (x, y) in [(0, 0), (2, 0), (16, 8), (510, 300)] {
+                let (x, y) = (x % c.width, y % c.height);
+                for active in [0b1111, 0b0101, 0b0011, 0b1000] {
+                    for (dx, dy) in [(0.5, 0.5), (0.0, 0.0), (0.99, 0.25)] {
+                        let packet = c.packet_2x2((x, y), active, dx, dy);
+                        for l in 0..4u32 {
+                            let on = active >> l & 1 != 0;
+                            let (px, py) = if on { (x + l % 2, y + l / 2) } else { (x, y) };
+                            let want = c.ray_at(px, py, dx, dy);
+                            assert_eq!(
+                                bits(&packet.ray(l as usize)),
+                                bits(&want),
+                                "pixel ({px}, {py})"
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -212,10 +212,10 @@ impl<'a> Whitted<'a> {
     #[inline]
     fn shading_lanes(
         &self,
-        rays: &[Ray; LANES],
+        packet: &RayPacket,
         hits: &[Option<Hit>; LANES],
     ) -> [Option<Shading<'a>>; LANES] {
-        let surfaces = self.world.surface_lanes(rays, hits);
+        let surfaces = self.world.surface_lanes(packet, hits);
         if surfaces.iter().all(Option::is_none) {
             return [None; LANES];
         }
@@ -230,7 +230,7 @@ impl<'a> Whitted<'a> {
         let error = Lanes::from_array(surfaces.map(|s| s.map_or(0.0, |s| s.position_error)));
         let origin = offset_ray_origin_lanes(position, ng, error);
         // `ray.dir - n * (2.0 * ray.dir.dot(n))`.
-        let d = lanes(&|l| Some(rays[l].dir));
+        let d = packet.dir;
         let twice = Lanes::splat(2.0) * ((d[0] * n[0] + d[1] * n[1]) + d[2] * n[2]);
         let refl = [0, 1, 2].map(|a| d[a] - n[a] * twice).map(Lanes::to_array);
         std::array::from_fn(|l| {
@@ -286,24 +286,14 @@ impl<'a> Whitted<'a> {
         samples: &[(Real, Real)],
         tally: &mut Tally<C>,
     ) -> [Color; LANES] {
-        let rays_at = |(dx, dy): (Real, Real)| -> [Ray; LANES] {
-            std::array::from_fn(|l| {
-                // An inactive lane repeats pixel (x, y): a valid ray that is never traced.
-                let on = active >> l & 1 != 0;
-                let (px, py) = if on {
-                    (x + l as u32 % 2, y + l as u32 / 2)
-                } else {
-                    (x, y)
-                };
-                camera.ray_at(px, py, dx, dy)
-            })
-        };
+        // An inactive lane repeats pixel (x, y): a valid ray that is never traced.
+        let rays_at = |(dx, dy): (Real, Real)| camera.packet_2x2((x, y), active, dx, dy);
         if let [offset] = samples {
-            return self.trace_packet(&rays_at(*offset), active, tally);
+            return self.trace_ray_packet(&rays_at(*offset), active, tally);
         }
         let mut sum = [Color::ZERO; LANES];
         for &offset in samples {
-            let c = self.trace_packet(&rays_at(offset), active, tally);
+            let c = self.trace_ray_packet(&rays_at(offset), active, tally);
             for l in 0..LANES {
                 sum[l] += c[l];
             }
@@ -324,18 +314,29 @@ impl<'a> Whitted<'a> {
         active: LaneMask,
         tally: &mut Tally<C>,
     ) -> [Color; LANES] {
+        self.trace_ray_packet(&RayPacket::new(rays, active), active, tally)
+    }
+
+    /// [`Whitted::trace_packet`] for a packet made from lanes (a camera's
+    /// [`Camera::packet_2x2`]); `active` must be a subset of its lanes.
+    pub fn trace_ray_packet<C: Counter>(
+        &self,
+        packet: &RayPacket,
+        active: LaneMask,
+        tally: &mut Tally<C>,
+    ) -> [Color; LANES] {
         OCCLUDERS.with(|cell| match cell.try_borrow_mut() {
             Ok(mut occ) => {
                 occ.prepare(self.world, self.max_depth);
-                self.radiance_packet(rays, active, tally, Some(&mut occ.prims))
+                self.radiance_packet(packet, active, tally, Some(&mut occ.prims))
             }
-            Err(_) => self.radiance_packet(rays, active, tally, None),
+            Err(_) => self.radiance_packet(packet, active, tally, None),
         })
     }
 
     fn radiance_packet<C: Counter>(
         &self,
-        rays: &[Ray; LANES],
+        packet: &RayPacket,
         active: LaneMask,
         tally: &mut Tally<C>,
         mut occluders: Option<&mut Vec<u32>>,
@@ -343,7 +344,7 @@ impl<'a> Whitted<'a> {
         let w = self.world;
         let hits = self
             .accel
-            .nearest_packet(w, rays, &[Real::INFINITY; LANES], active);
+            .nearest_of_packet(w, packet, &[Real::INFINITY; LANES], active);
         let mut color = [Color::ZERO; LANES];
         let mut live = [None; LANES];
         for l in 0..LANES {
@@ -355,7 +356,7 @@ impl<'a> Whitted<'a> {
                 None => color[l] = w.background(),
             }
         }
-        let shading = self.shading_lanes(rays, &live);
+        let shading = self.shading_lanes(packet, &live);
         let points = ShadingLanes::new(&shading);
         for (li, light) in w.lights().iter().enumerate() {
             let samples = points.toward(light);

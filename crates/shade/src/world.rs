@@ -391,7 +391,7 @@ impl World {
     /// most of a hit's shading cost, and four lanes take the time of one.
     pub fn surface_lanes(
         &self,
-        rays: &[Ray; LANES],
+        packet: &RayPacket,
         hits: &[Option<Hit>; LANES],
     ) -> [Option<SurfacePoint>; LANES] {
         let t_count = self.triangles.len() as u32;
@@ -400,7 +400,7 @@ impl World {
         for (l, hit) in hits.iter().enumerate() {
             match hit {
                 Some(h) if h.prim < t_count => tri_lanes |= 1 << l,
-                Some(h) => out[l] = Some(self.surface(&rays[l], h)),
+                Some(h) => out[l] = Some(self.surface(&packet.ray(l), h)),
                 None => {}
             }
         }
@@ -455,7 +455,7 @@ impl World {
         let dot = |x: &[Lanes; 3], y: &[Lanes; 3]| (x[0] * y[0] + x[1] * y[1]) + x[2] * y[2];
         let neg =
             |x: &[Lanes; 3], m: LaneMask| x.map(|c| Lanes::select(m, Lanes::splat(-1.0) * c, c));
-        let dir = lanes(&|l| rays[l].dir);
+        let dir = packet.dir;
         let zero = Lanes::splat(0.0);
         ng = neg(&ng, zero.lt(dot(&ng, &dir)));
         n = neg(&n, dot(&n, &ng).lt(zero));
@@ -665,7 +665,7 @@ mod tests {
                     })
                     .flatten()
             });
-            let got = w.surface_lanes(&rays, &hits);
+            let got = w.surface_lanes(&RayPacket::new(&rays, 0b1111), &hits);
             for l in 0..LANES {
                 let want = hits[l].map(|h| w.surface(&rays[l], &h));
                 let bits = |s: Option<SurfacePoint>| {
