@@ -127,15 +127,13 @@ impl RayPacket {
         inv_dir: [Lanes; 3],
         active: Mask4,
     ) -> Self {
-        let mut p = RayPacket {
+        RayPacket {
+            sheared: ShearedLanes::of(&origin, &dir, &inv_dir, active),
             origin,
             dir,
             inv_dir,
             active,
-            sheared: None,
-        };
-        p.sheared = ShearedLanes::of(&p, active);
-        p
+        }
     }
 
     /// The packet with only the lanes of `active` (a subset of its own) left to trace: the
@@ -143,7 +141,7 @@ impl RayPacket {
     pub fn narrowed(self, active: Mask4) -> Self {
         RayPacket {
             active,
-            sheared: ShearedLanes::of(&self, active),
+            sheared: ShearedLanes::of(&self.origin, &self.dir, &self.inv_dir, active),
             ..self
         }
     }
@@ -160,9 +158,14 @@ impl ShearedLanes {
     /// The lane constants of the watertight test, when the rays of `active` share its axis
     /// permutation: [`Ray::with_inverse`]'s choice and constants, four lanes at a time.
     #[inline]
-    fn of(p: &RayPacket, active: Mask4) -> Option<Self> {
+    fn of(
+        origin: &[Lanes; 3],
+        dir: &[Lanes; 3],
+        inv_dir: &[Lanes; 3],
+        active: Mask4,
+    ) -> Option<Self> {
         let active = active & 0b1111;
-        let [ax, ay, az] = p.dir.map(Lanes::abs);
+        let [ax, ay, az] = dir.map(Lanes::abs);
         // `kz`: x when |x| is largest, else y when |y| >= |z|, else z; ties as the scalar test.
         let x_largest = ax.ge(ay) & ax.ge(az);
         let y_largest = !x_largest & ay.ge(az);
@@ -175,7 +178,7 @@ impl ShearedLanes {
         } else {
             return None;
         };
-        let negative = p.dir[kz].lt(Lanes::splat(0.0)) & active;
+        let negative = dir[kz].lt(Lanes::splat(0.0)) & active;
         let mut kx = (kz + 1) % 3;
         let mut ky = (kx + 1) % 3;
         if negative == active && active != 0 {
@@ -183,11 +186,11 @@ impl ShearedLanes {
         } else if negative != 0 {
             return None;
         }
-        let sz = p.inv_dir[kz];
+        let sz = inv_dir[kz];
         Some(ShearedLanes {
             k: [kx, ky, kz],
-            origin: [p.origin[kx], p.origin[ky], p.origin[kz]],
-            shear: [p.dir[kx] * sz, p.dir[ky] * sz, sz],
+            origin: [origin[kx], origin[ky], origin[kz]],
+            shear: [dir[kx] * sz, dir[ky] * sz, sz],
         })
     }
 }
