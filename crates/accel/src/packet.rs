@@ -86,12 +86,14 @@ impl PacketFrame {
         // `Vec3::max_element` of the absolute values: `x.max(y.max(z))`.
         let abs_max = |v: &[Lanes; 3]| v[0].abs().max(v[1].abs().max(v[2].abs()));
         let tau = Lanes::splat(REL_TOL) * (abs_max(&packet.origin) + Lanes::splat(tree.scale));
+        // `RayFrame`'s `tau * min |1/d|` (glam's `min_element`: `x.min(y.min(z))`).
+        let abs_min = |v: &[Lanes; 3]| v[0].abs().min(v[1].abs().min(v[2].abs()));
         PacketFrame {
             origin: packet.origin,
             dir: packet.dir,
             inv_dir,
             tau,
-            tau_t: tau / abs_max(&packet.dir),
+            tau_t: tau * abs_min(&inv_dir),
         }
     }
 

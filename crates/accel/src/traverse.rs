@@ -71,14 +71,17 @@ struct RayFrame<'a> {
     inv_dir: [Real; 3],
     /// Absolute coordinate tolerance.
     tau: Real,
-    /// `tau` in units of `t` along the ray's dominant axis.
+    /// `tau` in units of `t` along the ray's dominant axis (`tau * min |1/d|`).
     tau_t: Real,
 }
 
 impl<'a> RayFrame<'a> {
     fn new(tree: &Tree, ray: &'a Ray) -> Self {
         let tau = REL_TOL * (ray.origin.abs().max_element() + tree.scale);
-        let tau_t = tau / ray.dir.abs().max_element();
+        // `tau / max |d|`, as a product: `min |1/d|` is the rounded `1 / max |d|` exactly, so
+        // this is that quotient within an ulp, without a division on the way to the first
+        // node (the packet walk computes the same).
+        let tau_t = tau * ray.inv_dir.abs().min_element();
         RayFrame {
             ray,
             origin: ray.origin.to_array(),
