@@ -358,7 +358,13 @@ impl<'a> Whitted<'a> {
         }
         let shading = self.shading_lanes(packet, &live);
         let points = ShadingLanes::new(&shading);
-        for (li, light) in w.lights().iter().enumerate() {
+        // A packet that met nothing (sky) has no light to sample.
+        let lights = if points.live == 0 {
+            &[][..]
+        } else {
+            w.lights()
+        };
+        for (li, light) in lights.iter().enumerate() {
             let samples = points.toward(light);
             if samples.lit == 0 {
                 continue;
