@@ -337,10 +337,10 @@ struct AnyHit {
     t_max: Lanes,
     /// Per lane, a primitive not to test (`SKIP_NONE`: none).
     skip: [u32; LANES],
-    /// The range of the skipped primitives (empty when none is): one compare per primitive
-    /// rules most of them out.
-    skip_min: u32,
-    skip_max: u32,
+    /// Bit `s % 64` set for each skipped primitive `s`: a clear bit rules a primitive out in
+    /// one test (the lanes' skipped primitives are often far apart in index, so a range would
+    /// not).
+    skip_bits: u64,
     hit: [Option<u32>; LANES],
 }
 
@@ -356,7 +356,7 @@ impl PacketVisitor for AnyHit {
         let mut open = mask;
         for &i in indices {
             let mut lanes = open;
-            if (self.skip_min..=self.skip_max).contains(&i) {
+            if self.skip_bits >> (i % 64) & 1 != 0 {
                 for (l, &s) in self.skip.iter().enumerate() {
                     lanes &= !(((s == i) as LaneMask) << l);
                 }
@@ -602,8 +602,7 @@ impl Tree {
         let mut v = AnyHit {
             t_max: Lanes::from_array(*t_max),
             skip: *skip,
-            skip_min: skipped().copied().min().unwrap_or(u32::MAX),
-            skip_max: skipped().copied().max().unwrap_or(0),
+            skip_bits: skipped().fold(0, |bits, &s| bits | 1 << (s % 64)),
             hit: [None; LANES],
         };
         walk(self, prims, packet, t_max, active, &mut v);
