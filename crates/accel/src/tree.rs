@@ -157,7 +157,11 @@ pub struct Tree {
     pub(crate) bounds: Aabb,
     /// Largest absolute coordinate of `bounds`: the scale of rounding errors in the scene.
     pub(crate) scale: Real,
-    pub(crate) stats: TreeStats,
+    /// Filled on first use ([`Tree::stats`]): a walk over every node that tracing does not
+    /// need, so it is no part of the build.
+    stats: std::sync::OnceLock<TreeStats>,
+    /// `C_T` and `C_I` weighing the SAH cost in the statistics.
+    cost_weights: (f64, f64),
 }
 
 impl Tree {
@@ -168,19 +172,22 @@ impl Tree {
         } else {
             bounds.min.abs().max(bounds.max.abs()).max_element()
         };
-        let mut tree = Tree {
+        Tree {
             nodes: sub.nodes,
             prim_indices: sub.prim_indices,
             bounds,
             scale,
-            stats: TreeStats::default(),
-        };
-        tree.stats = tree.measure(c_t, c_i);
-        tree
+            stats: std::sync::OnceLock::new(),
+            cost_weights: (c_t, c_i),
+        }
     }
 
+    /// Node, leaf and SAH figures of the tree, measured on the first call.
     pub fn stats(&self) -> TreeStats {
-        self.stats
+        *self.stats.get_or_init(|| {
+            let (c_t, c_i) = self.cost_weights;
+            self.measure(c_t, c_i)
+        })
     }
 
     pub fn nodes(&self) -> &[Node] {
@@ -255,11 +262,18 @@ pub(crate) const PARALLEL_MIN_PRIMS: usize = 4096;
 pub(crate) fn bounded_items<S: super::PrimitiveSet + ?Sized>(
     prims: &S,
 ) -> (Vec<(u32, Aabb)>, Aabb) {
+    use rayon::prelude::*;
+    // In parallel: it runs ahead of everything else in the build. Collecting keeps the order,
+    // and the union of boxes does not depend on it.
     let items: Vec<(u32, Aabb)> = (0..prims.len() as u32)
+        .into_par_iter()
         .map(|i| (i, prims.bounds(i)))
         .filter(|(_, b)| !b.is_empty())
         .collect();
-    let bounds = items.iter().fold(Aabb::EMPTY, |u, (_, b)| u.union(*b));
+    let bounds = items
+        .par_iter()
+        .fold(|| Aabb::EMPTY, |u, (_, b)| u.union(*b))
+        .reduce(|| Aabb::EMPTY, Aabb::union);
     (items, bounds)
 }
 
