@@ -57,10 +57,10 @@ struct Frame {
     exit: Points,
 }
 
-fn empty_frame() -> Frame {
+const fn empty_frame() -> Frame {
     let zero = Points {
-        t: Lanes::splat(0.0),
-        p: [Lanes::splat(0.0); 3],
+        t: Lanes::ZERO,
+        p: [Lanes::ZERO; 3],
     };
     Frame {
         node: 0,
@@ -388,7 +388,7 @@ impl PacketVisitor for AnyHit {
 
 thread_local! {
     /// This thread's packet stack, reused by every packet (as the single-ray walk's).
-    static STACK: RefCell<[Frame; STACK_SIZE]> = RefCell::new([empty_frame(); STACK_SIZE]);
+    static STACK: RefCell<[Frame; STACK_SIZE]> = const { RefCell::new([empty_frame(); STACK_SIZE]) };
 }
 
 /// TA_rec^B over `tree` for the lanes of `active`, calling `visitor` on the leaves.

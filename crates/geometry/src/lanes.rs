@@ -22,6 +22,8 @@ macro_rules! portable_lanes {
         impl $name {
             /// Whether the lanes are one SIMD register (here: no, an array).
             pub const SIMD: bool = false;
+            /// Every lane `+0.0`.
+            pub const ZERO: Self = $name([0.0; 4]);
 
             #[inline(always)]
             pub fn splat(x: $t) -> Self {
@@ -178,6 +180,9 @@ mod sse {
     impl F32x4 {
         /// Whether the lanes are one SIMD register (here: yes).
         pub const SIMD: bool = true;
+        /// Every lane `+0.0` (all bits zero), usable in constants.
+        // SAFETY: `__m128` is four `f32`s; all-zero bits are `+0.0` in each.
+        pub const ZERO: Self = F32x4(unsafe { std::mem::transmute::<[f32; 4], __m128>([0.0; 4]) });
 
         #[inline(always)]
         pub fn splat(x: f32) -> Self {
@@ -330,6 +335,12 @@ mod sse {
     impl F64x4 {
         /// Whether the lanes are SIMD registers (here: yes, two).
         pub const SIMD: bool = true;
+        /// Every lane `+0.0` (all bits zero), usable in constants.
+        // SAFETY: `__m128d` is two `f64`s; all-zero bits are `+0.0` in each.
+        pub const ZERO: Self = F64x4(
+            unsafe { std::mem::transmute::<[f64; 2], __m128d>([0.0; 2]) },
+            unsafe { std::mem::transmute::<[f64; 2], __m128d>([0.0; 2]) },
+        );
 
         #[inline(always)]
         pub fn splat(x: f64) -> Self {
@@ -532,6 +543,12 @@ impl F64x4 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn zero_constants_are_positive_zeros() {
+        assert_eq!(F32x4::ZERO.to_array().map(f32::to_bits), [0; 4]);
+        assert_eq!(F64x4::ZERO.to_array().map(f64::to_bits), [0; 4]);
+    }
 
     /// Every lane operation against its scalar, bit for bit, over pairs of awkward values.
     macro_rules! lanes_match {
