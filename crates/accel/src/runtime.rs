@@ -1,6 +1,6 @@
 use super::geo::{Hit, Ray, RayPacket, Real};
 use super::{BruteForce, BspTree, Counter, KdTree, NoCount, PrimitiveSet, Tree};
-use super::{LaneMask, LANES};
+use super::{LaneMask, ALL_LANES, LANES};
 use crate::{AccelKind, AccelParams, TreeStats};
 
 /// An accelerator chosen at run time.
@@ -136,15 +136,8 @@ impl Accel {
         t_max: &[Real; LANES],
         active: LaneMask,
     ) -> [Option<Hit>; LANES] {
-        match self {
-            Accel::None(b) => std::array::from_fn(|l| {
-                (active >> l & 1 != 0)
-                    .then(|| b.nearest(prims, &rays[l], t_max[l], &mut NoCount))
-                    .flatten()
-            }),
-            Accel::Bsp(t) => t.tree().nearest_packet(prims, rays, t_max, active),
-            Accel::Kd(t) => t.tree().nearest_packet(prims, rays, t_max, active),
-        }
+        let packet = RayPacket::new(rays, active & ALL_LANES);
+        self.nearest_of_packet(prims, &packet, t_max, active)
     }
 
     /// [`Accel::occluder_counted`] for the lanes of `active` in a packet of rays (other lanes
@@ -159,15 +152,8 @@ impl Accel {
         active: LaneMask,
         skip: &[u32; LANES],
     ) -> [Option<u32>; LANES] {
-        match self {
-            Accel::None(b) => std::array::from_fn(|l| {
-                (active >> l & 1 != 0)
-                    .then(|| b.occluder(prims, &rays[l], t_max[l], skip[l], &mut NoCount))
-                    .flatten()
-            }),
-            Accel::Bsp(t) => t.tree().occluder_packet(prims, rays, t_max, active, skip),
-            Accel::Kd(t) => t.tree().occluder_packet(prims, rays, t_max, active, skip),
-        }
+        let packet = RayPacket::new(rays, active & ALL_LANES);
+        self.occluder_of_packet(prims, &packet, t_max, active, skip)
     }
 
     /// [`Accel::nearest_packet`] for a packet made from lanes

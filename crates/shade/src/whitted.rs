@@ -214,11 +214,20 @@ impl<'a> Whitted<'a> {
         &self,
         packet: &RayPacket,
         hits: &[Option<Hit>; LANES],
-    ) -> [Option<Shading<'a>>; LANES] {
+    ) -> ([Option<Shading<'a>>; LANES], ShadingLanes) {
         let surfaces = self.world.surface_lanes(packet, hits);
         if surfaces.iter().all(Option::is_none) {
-            return [None; LANES];
+            let zero = [Lanes::ZERO; 3];
+            let points = ShadingLanes {
+                live: 0,
+                position: zero,
+                normal: zero,
+                geometric_normal: zero,
+                origin: zero,
+            };
+            return ([None; LANES], points);
         }
+        let lanes_of = |v: &[Vec3; LANES]| [0, 1, 2].map(|a| Lanes::from_array(v.map(|p| p[a])));
         let lanes = |f: &dyn Fn(usize) -> Option<Vec3>| -> [Lanes; 3] {
             let v: [[Real; 3]; LANES] =
                 std::array::from_fn(|l| f(l).map_or([0.0; 3], |p| p.to_array()));
@@ -233,7 +242,7 @@ impl<'a> Whitted<'a> {
         let d = packet.dir;
         let twice = Lanes::splat(2.0) * ((d[0] * n[0] + d[1] * n[1]) + d[2] * n[2]);
         let refl = [0, 1, 2].map(|a| d[a] - n[a] * twice).map(Lanes::to_array);
-        std::array::from_fn(|l| {
+        let shading = std::array::from_fn(|l| {
             let (s, hit) = (surfaces[l]?, hits[l]?);
             Some(Shading {
                 convex_prim: if self.world.convex_toward_normal(hit.prim, &s) {
@@ -246,7 +255,16 @@ impl<'a> Whitted<'a> {
                 refl: Vec3::new(refl[0][l], refl[1][l], refl[2][l]),
                 surface: s,
             })
-        })
+        });
+        // The light sampling's lanes are these (a lane without a hit is zero throughout).
+        let points = ShadingLanes {
+            live: (0..LANES).fold(0, |m, l| m | (surfaces[l].is_some() as LaneMask) << l),
+            position,
+            normal: n,
+            geometric_normal: ng,
+            origin: lanes_of(&origin),
+        };
+        (shading, points)
     }
 
     /// `color` (the lights' sum) plus the ambient term and, for a mirror below `max_depth`,
@@ -356,8 +374,7 @@ impl<'a> Whitted<'a> {
                 None => color[l] = w.background(),
             }
         }
-        let shading = self.shading_lanes(packet, &live);
-        let points = ShadingLanes::new(&shading);
+        let (shading, points) = self.shading_lanes(packet, &live);
         // A packet that met nothing (sky) has no light to sample.
         let lights = if points.live == 0 {
             &[][..]
@@ -500,22 +517,6 @@ struct LightLanes {
 }
 
 impl ShadingLanes {
-    fn new(shading: &[Option<Shading>; LANES]) -> Self {
-        let gather = |f: fn(&Shading) -> Vec3| -> [Lanes; 3] {
-            let v: [[Real; 3]; LANES] = std::array::from_fn(|l| {
-                shading[l].as_ref().map_or([0.0; 3], |sh| f(sh).to_array())
-            });
-            [0, 1, 2].map(|a| Lanes::from_array(v.map(|p| p[a])))
-        };
-        ShadingLanes {
-            live: (0..LANES).fold(0, |m, l| m | (shading[l].is_some() as LaneMask) << l),
-            position: gather(|sh| sh.surface.position),
-            normal: gather(|sh| sh.surface.shading_normal),
-            geometric_normal: gather(|sh| sh.surface.geometric_normal),
-            origin: gather(|sh| sh.origin),
-        }
-    }
-
     /// [`Shading::toward`] for every lane, with the same operations lane by lane (glam's
     /// `normalize_or_zero`, `length`, `recip`, `dot` and `Ray::new` spelled out), so the same
     /// samples and shadow rays; the divisions and square roots, a good part of a shadow
