@@ -531,6 +531,36 @@ fn a_sliver_hit_is_where_the_ray_meets_its_plane() {
     check(&s, &accels(&s), &brute, &r, Real::INFINITY).unwrap();
 }
 
+/// A ray at a grazing angle (0.04 degrees to the plane) past the triangle's edge in x = 4, the
+/// triangle's and the scene's box face: the f32 watertight test lets it through, while the
+/// plane it meets 1.6e-5 beyond that face lies outside the box, so the trees (clipped to the
+/// box) did not see the hit that brute force reported there on the any-hit query up to its
+/// `t`. The plane's distance is kept only where its point lies in the triangle's box; here the
+/// sheared distance, a blend of the vertices, is used. Found by `rays_through_vertices_and_edges`.
+#[test]
+fn a_grazing_hit_past_an_edge_lies_in_the_triangles_box() {
+    let t = Triangle::new(
+        Vec3::new(4.0, 2.0, 2.0),
+        Vec3::new(4.0, 3.5, 3.5),
+        Vec3::new(2.0, 0.0, 4.0),
+    );
+    let r = Ray::new(
+        Vec3::new(5.167733, 4.999316, 2.659628),
+        Vec3::new(-0.3892444, -0.77989614, 0.0),
+    );
+    let (s, brute) = one_triangle(t);
+    if let Some(h) = brute.nearest(&s, &r, Real::INFINITY) {
+        let p = r.at(h.t);
+        let b = t.bounds();
+        let slack = Vec3::splat(8.0 * Real::EPSILON * 4.0);
+        assert!(
+            (b.min - slack).cmple(p).all() && p.cmple(b.max + slack).all(),
+            "hit point {p} outside {b:?}"
+        );
+    }
+    check(&s, &accels(&s), &brute, &r, Real::INFINITY).unwrap();
+}
+
 /// A degenerate triangle (three collinear vertices) whose f32 edge functions do not cancel
 /// exactly: the watertight test saw a hit of no area, with a meaningless distance. Its f64
 /// plane has a zero normal, so it is a miss for brute force and trees alike.

@@ -219,12 +219,31 @@ impl Triangle {
         let d = ray.dir.to_array().map(widen);
         let n_o = n[0] * o[0] + n[1] * o[1] + n[2] * o[2];
         let n_d = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
-        let t = ((n_v0 - n_o) / n_d) as Real;
-        if t.abs() < Real::INFINITY {
+        let t_wide = (n_v0 - n_o) / n_d;
+        let t = t_wide as Real;
+        if !(t.abs() < Real::INFINITY) {
+            return Real::NAN;
+        }
+        // The plane's point must lie in the triangle's box; else the ray grazes past an edge
+        // that the f32 test let it through, and the sheared distance, whose point is a blend
+        // of the vertices, is the one the trees' cells agree with.
+        let (lo, hi) = self.wide_box();
+        let inside = (0..3).all(|k| {
+            let x = o[k] + d[k] * t_wide;
+            lo[k] <= x && x <= hi[k]
+        });
+        if inside {
             t
         } else {
-            Real::NAN
+            sheared
         }
+    }
+
+    /// The triangle's box in f64 (exact: its vertices' coordinates).
+    #[inline]
+    fn wide_box(&self) -> ([f64; 3], [f64; 3]) {
+        let b = self.bounds();
+        (b.min.to_array().map(widen), b.max.to_array().map(widen))
     }
 
     /// [`Triangle::plane_distance`] for the four lanes of `p`, with the same operations.
@@ -239,9 +258,19 @@ impl Triangle {
         let d = p.dir.map(Lanes::widen);
         let n_o = n[0] * o[0] + n[1] * o[1] + n[2] * o[2];
         let n_d = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
-        let t = Lanes::from_wide((F64x4::splat(n_v0) - n_o) / n_d);
+        let t_wide = (F64x4::splat(n_v0) - n_o) / n_d;
+        let t = Lanes::from_wide(t_wide);
         let finite = t.abs().lt(Lanes::splat(Real::INFINITY));
-        Lanes::select(finite, t, Lanes::splat(Real::NAN))
+        let (lo, hi) = self.wide_box();
+        let inside = (0..3).fold(0b1111, |m, k| {
+            let x = o[k] + d[k] * t_wide;
+            m & F64x4::splat(lo[k]).le(x) & x.le(F64x4::splat(hi[k]))
+        });
+        Lanes::select(
+            finite,
+            Lanes::select(inside, t, sheared),
+            Lanes::splat(Real::NAN),
+        )
     }
 
     /// Bounds of the triangle clipped to `cell` ("perfect splits", Wald & Havran 2006), rounded
