@@ -167,7 +167,7 @@ impl Triangle {
         }
         let t_scaled = u * (sz * a_z) + v * (sz * b_z) + w * (sz * c_z);
         let inv_det = Lanes::splat(1.0) / det;
-        let t = self.plane_distance_lanes(packet, t_scaled * inv_det);
+        let t = self.plane_distance_lanes(packet, t_scaled * inv_det, inside);
         let hits = PacketHits {
             mask: inside & zero.lt(t) & t.le(t_max),
             t,
@@ -226,7 +226,11 @@ impl Triangle {
         }
         // The plane's point must lie in the triangle's box; else the ray grazes past an edge
         // that the f32 test let it through, and the sheared distance, whose point is a blend
-        // of the vertices, is the one the trees' cells agree with.
+        // of the vertices, is the one the trees' cells agree with. Where the two distances
+        // agree (nearly every hit) the point is as good as the blend's: no box to check.
+        if (t - sheared).abs() <= AGREE * t.abs() {
+            return t;
+        }
         let (lo, hi) = self.wide_box();
         let inside = (0..3).all(|k| {
             let x = o[k] + d[k] * t_wide;
@@ -246,9 +250,10 @@ impl Triangle {
         (b.min.to_array().map(widen), b.max.to_array().map(widen))
     }
 
-    /// [`Triangle::plane_distance`] for the four lanes of `p`, with the same operations.
+    /// [`Triangle::plane_distance`] for the four lanes of `p`, with the same operations; the
+    /// lanes of `mask` are the ones that matter.
     #[inline]
-    fn plane_distance_lanes(&self, p: &RayPacket, sheared: Lanes) -> Lanes {
+    fn plane_distance_lanes(&self, p: &RayPacket, sheared: Lanes, mask: Mask4) -> Lanes {
         if !REFINE_IN_F64 {
             return sheared;
         }
@@ -261,6 +266,10 @@ impl Triangle {
         let t_wide = (F64x4::splat(n_v0) - n_o) / n_d;
         let t = Lanes::from_wide(t_wide);
         let finite = t.abs().lt(Lanes::splat(Real::INFINITY));
+        let agree = (t - sheared).abs().le(Lanes::splat(AGREE) * t.abs());
+        if agree & mask == mask {
+            return Lanes::select(finite, t, Lanes::splat(Real::NAN));
+        }
         let (lo, hi) = self.wide_box();
         let inside = (0..3).fold(0b1111, |m, k| {
             let x = o[k] + d[k] * t_wide;
@@ -268,7 +277,7 @@ impl Triangle {
         });
         Lanes::select(
             finite,
-            Lanes::select(inside, t, sheared),
+            Lanes::select(inside | agree, t, sheared),
             Lanes::splat(Real::NAN),
         )
     }
@@ -548,6 +557,11 @@ impl Primitive for Triangle {
 /// Whether the distance is recomputed in f64 (the f32 build; in the f64 build it would be the
 /// same arithmetic).
 const REFINE_IN_F64: bool = Real::MANTISSA_DIGITS < f64::MANTISSA_DIGITS;
+
+/// Relative difference within which the plane's and the sheared distance of a hit agree, so
+/// that the plane's point needs no check against the triangle's box: far below the trees'
+/// margins (8 epsilons of `t`).
+const AGREE: Real = 4.0 * Real::EPSILON;
 
 /// A coordinate in f64 for the exact-zero fallback (a no-op cast in the f64 build).
 #[inline]
