@@ -84,7 +84,7 @@ macro_rules! geometry_in_precision {
             normalize_or_lanes, normalize_or_zero_lanes, offset_ray_origin,
             offset_ray_origin_lanes, HIT_POINT_REL_ERROR,
         };
-        pub use ray::{Ray, RayPacket, ShearedLanes};
+        pub use ray::{lane_vec3s, vec3_lanes, Ray, RayPacket, ShearedLanes};
         pub use sphere::Sphere;
         pub use triangle::{clip_polygon_bounds, Triangle};
 

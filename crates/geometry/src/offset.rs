@@ -1,4 +1,4 @@
-use super::{Lanes, Real, RealBits, Vec3};
+use super::{lane_vec3s, Lanes, Real, RealBits, Vec3};
 
 /// Relative error of a hit point computed from a primitive's own coordinates (a barycentric
 /// blend of three vertices, or a sphere's centre plus its scaled normal), in units of the
@@ -56,11 +56,11 @@ pub fn offset_ray_origin_lanes(p: [Lanes; 3], n: [Lanes; 3], error: Lanes) -> [V
     let n = normalize_or_zero_lanes(n);
     let d = error * ((n[0].abs() + n[1].abs()) + n[2].abs());
     let past = [0, 1, 2].map(|a| p[a] + n[a] * d);
-    let (past, n) = (past.map(Lanes::to_array), n.map(Lanes::to_array));
+    let (past, n) = (lane_vec3s(past), lane_vec3s(n));
     std::array::from_fn(|l| {
-        let mut out = [past[0][l], past[1][l], past[2][l]];
+        let mut out = past[l].to_array();
         for (k, x) in out.iter_mut().enumerate() {
-            let of_i = (INT_SCALE * n[k][l]) as i64;
+            let of_i = (INT_SCALE * n[l][k]) as i64;
             if *x == 0.0 || of_i == 0 {
                 continue;
             }
@@ -111,8 +111,8 @@ mod tests {
             });
             let error: [Real; 4] =
                 std::array::from_fn(|l| HIT_POINT_REL_ERROR * p[l].abs().max_element());
-            let lanes = |v: &[Vec3; 4]| [0, 1, 2].map(|a| Lanes::from_array(v.map(|q| q[a])));
-            let got = offset_ray_origin_lanes(lanes(&p), lanes(&n), Lanes::from_array(error));
+            let lanes = super::super::vec3_lanes;
+            let got = offset_ray_origin_lanes(lanes(p), lanes(n), Lanes::from_array(error));
             for l in 0..4 {
                 let want = offset_ray_origin(p[l], n[l], error[l]);
                 assert_eq!(

@@ -75,6 +75,20 @@ impl Ray {
     }
 }
 
+/// Four vectors as lanes per axis: lane `l` of `[x, y, z]` is `v[l]`'s coordinate.
+#[inline]
+pub fn vec3_lanes(v: [Vec3; 4]) -> [Lanes; 3] {
+    let a = v.map(|p| p.to_array());
+    [0, 1, 2].map(|k| Lanes::from_array(a.map(|p| p[k])))
+}
+
+/// Lanes per axis as four vectors, the inverse of [`vec3_lanes`].
+#[inline]
+pub fn lane_vec3s(v: [Lanes; 3]) -> [Vec3; 4] {
+    let [x, y, z] = v.map(Lanes::to_array);
+    std::array::from_fn(|l| Vec3::new(x[l], y[l], z[l]))
+}
+
 /// Four rays traced together, lane by lane per axis, with the lane constants of the watertight
 /// triangle test when the active rays share its axis permutation (as coherent rays do).
 ///
@@ -106,14 +120,10 @@ pub struct ShearedLanes {
 impl RayPacket {
     /// The packet of `rays`, of which the lanes of `active` are traced.
     pub fn new(rays: &[Ray; 4], active: Mask4) -> Self {
-        let lanes = |f: fn(&Ray) -> Vec3| {
-            let v = rays.each_ref().map(|r| f(r).to_array());
-            [0, 1, 2].map(|a| Lanes::from_array(v.map(|p| p[a])))
-        };
         Self::from_lanes(
-            lanes(|r| r.origin),
-            lanes(|r| r.dir),
-            lanes(|r| r.inv_dir),
+            vec3_lanes(rays.each_ref().map(|r| r.origin)),
+            vec3_lanes(rays.each_ref().map(|r| r.dir)),
+            vec3_lanes(rays.each_ref().map(|r| r.inv_dir)),
             active,
         )
     }

@@ -3,7 +3,8 @@
 
 use super::acc::{Accel, Counter, LaneMask, PrimitiveSet, LANES};
 use super::geo::{
-    offset_ray_origin, offset_ray_origin_lanes, Hit, Lanes, Ray, RayPacket, Real, Vec3,
+    lane_vec3s, offset_ray_origin, offset_ray_origin_lanes, vec3_lanes, Hit, Lanes, Ray, RayPacket,
+    Real, Vec3,
 };
 use super::{Camera, PointLight, SurfacePoint, World};
 use crate::stats::{ByKind, Tally};
@@ -227,21 +228,19 @@ impl<'a> Whitted<'a> {
             };
             return ([None; LANES], points);
         }
-        let lanes_of = |v: &[Vec3; LANES]| [0, 1, 2].map(|a| Lanes::from_array(v.map(|p| p[a])));
-        let lanes = |f: &dyn Fn(usize) -> Option<Vec3>| -> [Lanes; 3] {
-            let v: [[Real; 3]; LANES] =
-                std::array::from_fn(|l| f(l).map_or([0.0; 3], |p| p.to_array()));
-            [0, 1, 2].map(|a| Lanes::from_array(v.map(|p| p[a])))
+        // A lane without a hit is zero throughout.
+        let lanes = |f: fn(&SurfacePoint) -> Vec3| {
+            vec3_lanes(surfaces.map(|s| s.as_ref().map_or(Vec3::ZERO, f)))
         };
-        let position = lanes(&|l| surfaces[l].map(|s| s.position));
-        let ng = lanes(&|l| surfaces[l].map(|s| s.geometric_normal));
-        let n = lanes(&|l| surfaces[l].map(|s| s.shading_normal));
+        let position = lanes(|s| s.position);
+        let ng = lanes(|s| s.geometric_normal);
+        let n = lanes(|s| s.shading_normal);
         let error = Lanes::from_array(surfaces.map(|s| s.map_or(0.0, |s| s.position_error)));
         let origin = offset_ray_origin_lanes(position, ng, error);
         // `ray.dir - n * (2.0 * ray.dir.dot(n))`.
         let d = packet.dir;
         let twice = Lanes::splat(2.0) * ((d[0] * n[0] + d[1] * n[1]) + d[2] * n[2]);
-        let refl = [0, 1, 2].map(|a| d[a] - n[a] * twice).map(Lanes::to_array);
+        let refl = lane_vec3s([0, 1, 2].map(|a| d[a] - n[a] * twice));
         let shading = std::array::from_fn(|l| {
             let (s, hit) = (surfaces[l]?, hits[l]?);
             Some(Shading {
@@ -252,17 +251,17 @@ impl<'a> Whitted<'a> {
                 },
                 material: &self.world.materials()[s.material],
                 origin: origin[l],
-                refl: Vec3::new(refl[0][l], refl[1][l], refl[2][l]),
+                refl: refl[l],
                 surface: s,
             })
         });
-        // The light sampling's lanes are these (a lane without a hit is zero throughout).
+        // The light sampling's lanes are these.
         let points = ShadingLanes {
             live: (0..LANES).fold(0, |m, l| m | (surfaces[l].is_some() as LaneMask) << l),
             position,
             normal: n,
             geometric_normal: ng,
-            origin: lanes_of(&origin),
+            origin: vec3_lanes(origin),
         };
         (shading, points)
     }
@@ -539,10 +538,9 @@ impl ShadingLanes {
         let dir = to_light.map(|c| c / dist);
         let inv_dir = dir.map(|c| Lanes::splat(1.0) / c);
         let away = lit & Lanes::splat(AWAY_FROM_PLANE).lt(dot(&self.geometric_normal, &dir));
-        let [x, y, z] = l.map(Lanes::to_array);
         LightLanes {
             lit,
-            l: std::array::from_fn(|i| Vec3::new(x[i], y[i], z[i])),
+            l: lane_vec3s(l),
             ndl: ndl.to_array(),
             packet: RayPacket::from_lanes(self.origin, dir, inv_dir, lit),
             t_max: (dist * Lanes::splat(1.0 - SHADOW_SHORTEN)).to_array(),

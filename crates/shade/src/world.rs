@@ -2,8 +2,9 @@
 
 use super::acc::{LaneMask, PrimitiveSet, LANES};
 use super::geo::{
-    normalize_or_lanes, normalize_or_zero_lanes, vec3_from_f32, vec3_from_f64, Aabb, Hit, Lanes,
-    PacketHits, Primitive, Ray, RayPacket, Real, Sphere, Triangle, Vec3, HIT_POINT_REL_ERROR,
+    lane_vec3s, normalize_or_lanes, normalize_or_zero_lanes, vec3_from_f32, vec3_from_f64,
+    vec3_lanes, Aabb, Hit, Lanes, PacketHits, Primitive, Ray, RayPacket, Real, Sphere, Triangle,
+    Vec3, HIT_POINT_REL_ERROR,
 };
 use crate::{light_intensity, Color, WorldError};
 use scene::{Material, Scene};
@@ -413,12 +414,8 @@ impl World {
                 .filter(|_| tri_lanes >> l & 1 != 0)
                 .unwrap_or_else(|| hits[first].unwrap())
         });
-        let lanes = |f: &dyn Fn(usize) -> Vec3| -> [Lanes; 3] {
-            let v: [[Real; 3]; LANES] = std::array::from_fn(|l| f(l).to_array());
-            [0, 1, 2].map(|a| Lanes::from_array(v.map(|p| p[a])))
-        };
-        let tri = |l: usize| &self.triangles[hit[l].prim as usize];
-        let [v0, v1, v2] = [0, 1, 2].map(|i| lanes(&|l| tri(l).v[i]));
+        let tri = hit.map(|h| &self.triangles[h.prim as usize]);
+        let [v0, v1, v2] = [0, 1, 2].map(|i| vec3_lanes(tri.map(|t| t.v[i])));
         let (u, v) = (
             Lanes::from_array(hit.map(|h| h.u)),
             Lanes::from_array(hit.map(|h| h.v)),
@@ -445,7 +442,7 @@ impl World {
         let smooth: [Option<&[Vec3; 3]>; LANES] =
             std::array::from_fn(|l| self.vertex_normals(hit[l].prim));
         let mut n = if smooth.iter().any(Option::is_some) {
-            let vn = |i: usize| lanes(&|l| smooth[l].map_or(Vec3::ZERO, |vn| vn[i]));
+            let vn = |i: usize| vec3_lanes(smooth.map(|vn| vn.map_or(Vec3::ZERO, |vn| vn[i])));
             let blended = normalize_or_lanes(blend(&vn(0), &vn(1), &vn(2)), ng);
             let is_smooth = (0..LANES).fold(0, |m, l| m | (smooth[l].is_some() as LaneMask) << l);
             [0, 1, 2].map(|k| Lanes::select(is_smooth, blended[k], ng[k]))
@@ -460,11 +457,12 @@ impl World {
         ng = neg(&ng, zero.lt(dot(&ng, &dir)));
         n = neg(&n, dot(&n, &ng).lt(zero));
         let error = Lanes::splat(HIT_POINT_REL_ERROR) * magnitude;
-        let vec = |x: &[Lanes; 3]| {
-            let a = x.map(Lanes::to_array);
-            std::array::from_fn::<Vec3, LANES, _>(|l| Vec3::new(a[0][l], a[1][l], a[2][l]))
-        };
-        let (position, ng, n, error) = (vec(&position), vec(&ng), vec(&n), error.to_array());
+        let (position, ng, n, error) = (
+            lane_vec3s(position),
+            lane_vec3s(ng),
+            lane_vec3s(n),
+            error.to_array(),
+        );
         for (l, o) in out.iter_mut().enumerate() {
             if tri_lanes >> l & 1 != 0 {
                 *o = Some(SurfacePoint {
