@@ -68,37 +68,52 @@ fn choose<S: PrimitiveSet + ?Sized>(
     }
     let bins = bins_for(bins, n);
     let counts = bin_counts(bins, items, cell);
-    let mut best = None;
+    // Planes are ranked by the part of the SAH that varies between them, `S_L N_L + S_R N_R`:
+    // `C_T` and `C_I / S(cell)` are the same for every plane of the node. Plane `j` of axis `k`
+    // cuts `j / bins` of the extent off, so its half areas are `cap + step j` and
+    // `cap + step (bins - j)`: a few operations per plane, and the cost itself (with the
+    // plane's f32 position) only for the winner.
+    let mut best: Option<(f64, usize, usize, usize, usize)> = None;
     for k in 0..3 {
         let (lo, hi) = (cell.min[k], cell.max[k]);
         if !(hi > lo) {
             continue;
         }
         let (starts, ends) = counts[2 * k * bins..2 * (k + 1) * bins].split_at(bins);
-        let axis = b.cost.axis(cell, k);
+        let (cap, ring) = b.cost.axis(cell, k).cap_and_ring();
+        let step = ring * f64::from(hi - lo) / bins as f64;
         // Plane j lies between bins j-1 and j: left holds what starts below it, right what
         // ends at or above it (an estimate; the partition decides exactly).
-        let (mut n_l, mut n_r) = (0usize, n);
+        let (mut n_l, mut n_r) = (0u32, n as u32);
         for j in 1..bins {
-            n_l += starts[j - 1] as usize;
-            n_r -= ends[j - 1] as usize;
-            let pos = lo + (hi - lo) * (j as Real / bins as Real);
-            if pos <= lo || pos >= hi {
-                continue;
+            n_l += starts[j - 1];
+            n_r -= ends[j - 1];
+            let cut = j as f64;
+            let weight = (cap + step * cut) * f64::from(n_l)
+                + (cap + step * (bins as f64 - cut)) * f64::from(n_r);
+            if best.is_none_or(|b| weight < b.0) && plane(lo, hi, j, bins).is_some() {
+                best = Some((weight, k, j, n_l as usize, n_r as usize));
             }
-            let cost = axis.split(pos, n_l, n_r);
-            SplitChoice::offer(
-                &mut best,
-                SplitChoice {
-                    cost,
-                    axis: k,
-                    pos,
-                    planar_left: true,
-                },
-            );
         }
     }
-    best.filter(|c| b.worth_splitting(c, cell, n))
+    let (_, k, j, n_l, n_r) = best?;
+    let (lo, hi) = (cell.min[k], cell.max[k]);
+    let pos = plane(lo, hi, j, bins)?;
+    let choice = SplitChoice {
+        cost: b.cost.axis(cell, k).split(pos, n_l, n_r),
+        axis: k,
+        pos,
+        planar_left: true,
+    };
+    Some(choice).filter(|c| b.worth_splitting(c, cell, n))
+}
+
+/// The position of plane `j` of `bins` across `[lo, hi]`, or `None` where rounding puts it on
+/// a face (a tiny extent): such a plane would only copy the cell.
+#[inline]
+fn plane(lo: Real, hi: Real, j: usize, bins: usize) -> Option<Real> {
+    let pos = lo + (hi - lo) * (j as Real / bins as Real);
+    (pos > lo && pos < hi).then_some(pos)
 }
 
 /// The bins of a node of `n` primitives: `max_bins` for large nodes, fewer for small ones,

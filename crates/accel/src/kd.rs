@@ -93,6 +93,13 @@ impl AxisCost {
         c * self.empty_factor.min(1.0) * (1.0 - 1e-9)
     }
 
+    /// The half area of a face across the axis, and the half area per unit of the axis's extent
+    /// of the faces along it: a side of thickness `l` has half area `cap + l * ring`.
+    #[inline]
+    pub(crate) fn cap_and_ring(&self) -> (f64, f64) {
+        (self.cap, self.ring)
+    }
+
     /// Cost of the plane at `pos` with `n_l` and `n_r` primitives on the two sides. The cell
     /// must have a positive surface area (flat cells are leaves), so the area ratios are finite,
     /// also when the cell is flat on some axis.
