@@ -17,6 +17,10 @@
 //! beyond the candidate's distance plus the margin, which is sound whatever the order, and
 //! candidates are compared by `(t, primitive)`: each lane returns the single-ray answer, which
 //! is brute force's.
+//!
+//! The any-hit walk of shadow rays needs less: whether a lane is occluded depends neither on the
+//! order of the cells nor on the cell a hit is found in, only on reaching one. It follows each
+//! lane by its distances alone, with the same tolerances (see [`SpanFrame`]).
 
 use super::geo::{Hit, Lanes, Ray, RayPacket, Real};
 use super::traverse::{REL_TOL, STACK_SIZE};
@@ -105,6 +109,25 @@ impl PacketFrame {
         t_max: &[Real; LANES],
         active: LaneMask,
     ) -> (LaneMask, Points, Points) {
+        let (mask, t0, t1) = self.root_span(tree, t_max, active);
+        let from_origin = t0.eq(Lanes::splat(0.0));
+        let entry = self.points_at(t0);
+        let entry = Points {
+            t: t0,
+            p: [0, 1, 2].map(|a| Lanes::select(from_origin, self.origin[a], entry.p[a])),
+        };
+        (mask, entry, self.points_at(t1))
+    }
+
+    /// The distances of [`PacketFrame::root_interval`]: the lanes that meet the tree's padded
+    /// box, and where they enter and leave it.
+    #[inline(always)]
+    fn root_span(
+        &self,
+        tree: &Tree,
+        t_max: &[Real; LANES],
+        active: LaneMask,
+    ) -> (LaneMask, Lanes, Lanes) {
         let zero = Lanes::splat(0.0);
         let t_max = Lanes::from_array(*t_max);
         let limit = t_max + (Lanes::splat(REL_TOL) * t_max.abs() + self.tau_t);
@@ -127,13 +150,7 @@ impl PacketFrame {
         } else {
             active & ALL_LANES & !dead & t0.le(t1)
         };
-        let from_origin = t0.eq(zero);
-        let entry = self.points_at(t0);
-        let entry = Points {
-            t: t0,
-            p: [0, 1, 2].map(|a| Lanes::select(from_origin, self.origin[a], entry.p[a])),
-        };
-        (mask, entry, self.points_at(t1))
+        (mask, t0, t1)
     }
 
     /// Each lane's point at `t` (`RayFrame::point`).
@@ -536,6 +553,234 @@ fn walk_from<S, V>(
     }
 }
 
+/// The any-hit walk over distances alone, for shadow rays.
+///
+/// Whether a ray is occluded does not depend on the order of the cells nor on which cell a hit
+/// is found in: any visited leaf that holds a primitive the ray hits (with `t <= t_max`) gives
+/// brute force's answer. So the walk need only visit every cell that the ray's segment reaches,
+/// within the tolerances below, and it can follow each lane by its distances `[t_entry,
+/// t_exit]` instead of carrying entry and exit points: the recursive walk over distances that
+/// TA_rec^B refines (TA_rec^A in Havran's thesis), with a third of the stack traffic and no
+/// points to compute at a crossing.
+///
+/// # Tolerances (the same as the point walk's)
+/// A lane moving forward on axis `k` (`1/d_k >= 0`) stays in the left child while its
+/// coordinate is at most `s + tau`, so up to `t = (s + tau - o_k) / d_k`, and is in the right
+/// child from `t = (s - tau - o_k) / d_k` on (a lane moving backward, the other way round).
+/// These are the point walk's coordinate tolerance `tau`, on both sides, and each distance is
+/// widened by `REL_TOL` relative for the rounding of the product. A ray parallel to the plane
+/// (`1/d_k` infinite) gets `+-inf`, so it stays on its side unless it lies within `tau` of the
+/// plane, where it visits both children whole, as Havran's rule for rays in the plane; a NaN
+/// (an origin exactly at `s -+ tau`) visits.
+struct SpanFrame {
+    /// `1/d_k` scaled up and down by `REL_TOL`: a distance `x / d_k` widened either way is the
+    /// larger (the smaller) of `x` times the two.
+    inv_up: [Lanes; 3],
+    inv_down: [Lanes; 3],
+    /// `o_k - tau` for forward lanes, `o_k + tau` for backward ones: `(s - near_origin) / d_k` is
+    /// where a lane leaves the near child.
+    near_origin: [Lanes; 3],
+    /// `o_k + tau` forward, `o_k - tau` backward: where a lane enters the far child.
+    far_origin: [Lanes; 3],
+    /// Per axis, the lanes moving forward.
+    forward: [LaneMask; 3],
+    /// Per axis, whether every lane moves the same way (`Some(forward)`).
+    uniform: [Option<bool>; 3],
+}
+
+impl SpanFrame {
+    fn new(pf: &PacketFrame, active: LaneMask) -> Self {
+        let zero = Lanes::splat(0.0);
+        let forward_lanes = pf.inv_dir.map(|inv| inv.ge(zero));
+        let signed_tau = forward_lanes.map(|f| Lanes::select(f, pf.tau, zero - pf.tau));
+        let (up, down) = (Lanes::splat(1.0 + REL_TOL), Lanes::splat(1.0 - REL_TOL));
+        SpanFrame {
+            inv_up: pf.inv_dir.map(|inv| inv * up),
+            inv_down: pf.inv_dir.map(|inv| inv * down),
+            near_origin: [0, 1, 2].map(|k| pf.origin[k] - signed_tau[k]),
+            far_origin: [0, 1, 2].map(|k| pf.origin[k] + signed_tau[k]),
+            forward: forward_lanes,
+            uniform: forward_lanes.map(|f| match f & active {
+                m if m == active => Some(true),
+                0 => Some(false),
+                _ => None,
+            }),
+        }
+    }
+
+    /// Per lane, where the lanes leave the near child and enter the far one of a node on axis
+    /// `k` at `split`: `(split - near_origin) / d_k` widened up, `(split - far_origin) / d_k`
+    /// widened down. Infinite for rays parallel to the plane; NaN (which visits) where the
+    /// shifted origin lies in it.
+    #[inline(always)]
+    fn bounds(&self, k: usize, split: Lanes) -> (Lanes, Lanes) {
+        let (up, down) = (self.inv_up[k], self.inv_down[k]);
+        let x = split - self.near_origin[k];
+        let y = split - self.far_origin[k];
+        (
+            (x * up).max_or_second(x * down),
+            (y * up).min_or_second(y * down),
+        )
+    }
+}
+
+/// A deferred cell of the span walk.
+#[derive(Clone, Copy, Debug)]
+struct SpanEntry {
+    node: u32,
+    mask: LaneMask,
+    entry: Lanes,
+    exit: Lanes,
+}
+
+const EMPTY_SPAN: SpanEntry = SpanEntry {
+    node: 0,
+    mask: 0,
+    entry: Lanes::ZERO,
+    exit: Lanes::ZERO,
+};
+
+thread_local! {
+    /// This thread's span-walk stack.
+    static SPAN_STACK: RefCell<[SpanEntry; STACK_SIZE]> = const { RefCell::new([EMPTY_SPAN; STACK_SIZE]) };
+}
+
+/// The any-hit walk ([`SpanFrame`]) for the lanes of `active`.
+fn any_hit_walk<S: PrimitiveSet + ?Sized>(
+    tree: &Tree,
+    prims: &S,
+    packet: &RayPacket,
+    t_max: &[Real; LANES],
+    active: LaneMask,
+    visitor: &mut AnyHit,
+) {
+    let pf = PacketFrame::new(tree, packet);
+    let (mask, entry, exit) = pf.root_span(tree, t_max, active);
+    if mask == 0 {
+        return;
+    }
+    let narrowed;
+    let packet = if mask == packet.active & ALL_LANES {
+        packet
+    } else {
+        narrowed = packet.narrowed(mask);
+        &narrowed
+    };
+    let sf = SpanFrame::new(&pf, mask);
+    let start = SpanEntry {
+        node: 0,
+        mask,
+        entry,
+        exit,
+    };
+    SPAN_STACK.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut stack) => any_hit_from(tree, prims, packet, &sf, start, visitor, &mut stack),
+        Err(_) => {
+            let mut stack = [EMPTY_SPAN; STACK_SIZE];
+            any_hit_from(tree, prims, packet, &sf, start, visitor, &mut stack)
+        }
+    });
+}
+
+#[inline(always)]
+fn any_hit_from<S: PrimitiveSet + ?Sized>(
+    tree: &Tree,
+    prims: &S,
+    packet: &RayPacket,
+    sf: &SpanFrame,
+    start: SpanEntry,
+    visitor: &mut AnyHit,
+    stack: &mut [SpanEntry; STACK_SIZE],
+) {
+    let nodes = &tree.nodes[..];
+    let SpanEntry {
+        node: mut node_index,
+        mut mask,
+        mut entry,
+        mut exit,
+    } = start;
+    let mut done: LaneMask = 0;
+    let mut top = 0usize;
+    loop {
+        let node = nodes[node_index as usize];
+        if !node.is_leaf() {
+            let (k, split) = (node.axis(), Lanes::splat(node.split()));
+            let (near_end, far_start) = sf.bounds(k, split);
+            // `!(x < y)`: a NaN bound visits, and then leaves the interval as it is.
+            let near = mask & !near_end.lt(entry);
+            let far = mask & !exit.lt(far_start);
+            let near_exit = near_end.min_or_second(exit);
+            let far_entry = far_start.max_or_second(entry);
+            let (left, right) = (node_index + 1, node.right_child());
+            let (first, second) = match sf.uniform[k] {
+                Some(true) => (
+                    (left, near, entry, near_exit),
+                    (right, far, far_entry, exit),
+                ),
+                Some(false) => (
+                    (right, near, entry, near_exit),
+                    (left, far, far_entry, exit),
+                ),
+                None => {
+                    let f = sf.forward[k];
+                    (
+                        (
+                            left,
+                            (near & f) | (far & !f),
+                            Lanes::select(f, entry, far_entry),
+                            Lanes::select(f, near_exit, exit),
+                        ),
+                        (
+                            right,
+                            (far & f) | (near & !f),
+                            Lanes::select(f, far_entry, entry),
+                            Lanes::select(f, exit, near_exit),
+                        ),
+                    )
+                }
+            };
+            match (first.1 != 0, second.1 != 0) {
+                (true, second_too) => {
+                    if second_too {
+                        stack[top] = SpanEntry {
+                            node: second.0,
+                            mask: second.1,
+                            entry: second.2,
+                            exit: second.3,
+                        };
+                        top += 1;
+                    }
+                    (node_index, mask, entry, exit) = first;
+                    continue;
+                }
+                (false, true) => {
+                    (node_index, mask, entry, exit) = second;
+                    continue;
+                }
+                // Only NaN coordinates get here; such rays meet nothing.
+                (false, false) => {}
+            }
+        } else {
+            let indices = &tree.prim_indices[node.leaf_range()];
+            if !indices.is_empty() {
+                done |= visitor.visit(prims, packet, indices, mask);
+            }
+        }
+        loop {
+            if top == 0 {
+                return;
+            }
+            top -= 1;
+            let f = &stack[top];
+            let m = f.mask & !done;
+            if m != 0 {
+                (node_index, mask, entry, exit) = (f.node, m, f.entry, f.exit);
+                break;
+            }
+        }
+    }
+}
+
 impl Tree {
     /// [`Tree::nearest`] for each lane of `active` (other lanes get `None`): `rays[l]` up to
     /// `t_max[l]`, each answer the single ray's.
@@ -605,7 +850,7 @@ impl Tree {
             skip_bits: skipped().fold(0, |bits, &s| bits | 1 << (s % 64)),
             hit: [None; LANES],
         };
-        walk(self, prims, packet, t_max, active, &mut v);
+        any_hit_walk(self, prims, packet, t_max, active, &mut v);
         v.hit
     }
 }

@@ -349,10 +349,17 @@ proptest! {
         prop_assume!(!s.tris.is_empty());
         let brute = Accel::build(AccelKind::None, &s);
         let trees = accels(&s);
-        for (i, f, d) in pick {
-            let r = ray_through_edge(&s.tris[i.index(s.tris.len())], f, d);
-            check(&s, &trees, &brute, &r, Real::INFINITY)?;
+        let rays: Vec<Ray> = pick
+            .into_iter()
+            .map(|(i, f, d)| ray_through_edge(&s.tris[i.index(s.tris.len())], f, d))
+            .collect();
+        for r in &rays {
+            check(&s, &trees, &brute, r, Real::INFINITY)?;
         }
+        // The same rays as packets: the any-hit packet walk follows distances only, and must
+        // still reach every cell where these grazing rays meet an edge.
+        check_packets(&s, &trees, &brute, &rays, Real::INFINITY)?;
+        check_packets(&s, &trees, &brute, &rays, 2.5)?;
     }
 }
 

@@ -55,6 +55,17 @@ macro_rules! portable_lanes {
             pub fn max(self, o: Self) -> Self {
                 self.zip(o, <$t>::max)
             }
+            /// `self[l]` where it is below `o[l]`, else `o[l]` (also where either is NaN): one
+            /// `minps` on x86-64, for operands whose NaN rule the caller has chosen.
+            #[inline(always)]
+            pub fn min_or_second(self, o: Self) -> Self {
+                self.zip(o, |a, b| if a < b { a } else { b })
+            }
+            /// `self[l]` where it is above `o[l]`, else `o[l]` (also where either is NaN).
+            #[inline(always)]
+            pub fn max_or_second(self, o: Self) -> Self {
+                self.zip(o, |a, b| if a > b { a } else { b })
+            }
             #[inline(always)]
             pub fn abs(self) -> Self {
                 $name(self.0.map(<$t>::abs))
@@ -218,6 +229,17 @@ mod sse {
                 _mm_max_ps(self.0, o.0)
             }))
         }
+        /// `self[l]` where it is below `o[l]`, else `o[l]` (also where either is NaN): one
+        /// `minps`, for operands whose NaN rule the caller has chosen.
+        #[inline(always)]
+        pub fn min_or_second(self, o: Self) -> Self {
+            F32x4(unsafe { _mm_min_ps(self.0, o.0) })
+        }
+        /// `self[l]` where it is above `o[l]`, else `o[l]` (also where either is NaN).
+        #[inline(always)]
+        pub fn max_or_second(self, o: Self) -> Self {
+            F32x4(unsafe { _mm_max_ps(self.0, o.0) })
+        }
         #[inline(always)]
         pub fn abs(self) -> Self {
             F32x4(unsafe { _mm_and_ps(self.0, _mm_castsi128_ps(_mm_set1_epi32(i32::MAX))) })
@@ -370,6 +392,16 @@ mod sse {
                 nan_takes_other_pd(self.0, o.0, m.0),
                 nan_takes_other_pd(self.1, o.1, m.1),
             )
+        }
+        /// `self[l]` where it is below `o[l]`, else `o[l]` (also where either is NaN): `minpd`.
+        #[inline(always)]
+        pub fn min_or_second(self, o: Self) -> Self {
+            f64_lanes!(_mm_min_pd, self, o)
+        }
+        /// `self[l]` where it is above `o[l]`, else `o[l]` (also where either is NaN).
+        #[inline(always)]
+        pub fn max_or_second(self, o: Self) -> Self {
+            f64_lanes!(_mm_max_pd, self, o)
         }
         /// `self[l].max(o[l])`.
         #[inline(always)]
@@ -591,6 +623,8 @@ mod tests {
                         same(va / vb, |p, q| p / q);
                         same(va.min(vb), $t::min);
                         same(va.max(vb), $t::max);
+                        same(va.min_or_second(vb), |p, q| if p < q { p } else { q });
+                        same(va.max_or_second(vb), |p, q| if p > q { p } else { q });
                         same(va.abs(), |p, _| p.abs());
                         same(va.sqrt(), |p, _| p.sqrt());
                         same(va.copysign(vb), $t::copysign);
