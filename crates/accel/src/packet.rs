@@ -1,5 +1,4 @@
-//! Packets of [`LANES`] rays through a BSP or kd-tree: TA_rec^B (see [`super::traverse`]) for
-//! several rays at once, each lane with exactly the arithmetic of the single-ray walk.
+//! Packets of [`LANES`] rays through a BSP or kd-tree, four lanes at a time.
 //!
 //! Coherent rays (a 2x2 block of primary rays, or their shadow rays toward one light) cross
 //! mostly the same cells. A packet fetches each node once and decides for all its lanes
@@ -8,19 +7,22 @@
 //! walk are paid once per packet; the lanes' arithmetic runs four at once in
 //! [`Lanes`](super::geo::Lanes) (SSE in f32 on x86-64).
 //!
-//! # Exactness
-//! A lane is active in a cell exactly when the single-ray walk of its ray reaches that cell:
-//! its entry and exit points come from the same operations (`RayFrame::classify`'s, and
-//! `point_on_plane`) along the same path from the root. Only the order of the cells can differ
-//! (the packet enters first the child that is nearer for most of its lanes), and with it the
-//! candidate a lane holds when a deferred cell is popped. A cell is skipped only when it begins
-//! beyond the candidate's distance plus the margin, which is sound whatever the order, and
-//! candidates are compared by `(t, primitive)`: each lane returns the single-ray answer, which
-//! is brute force's.
+//! # The walk, and why it is exact
+//! The single-ray walk ([`super::traverse`], TA_rec^B) carries each cell's entry and exit
+//! points. A packet follows each lane by its distances `[t_entry, t_exit]` alone (the recursive
+//! walk that TA_rec^B refines, TA_rec^A in Havran's thesis), with the same tolerances: a third
+//! of the stack traffic and no points to compute at a crossing (see [`SpanFrame`]).
 //!
-//! The any-hit walk of shadow rays needs less: whether a lane is occluded depends neither on the
-//! order of the cells nor on the cell a hit is found in, only on reaching one. It follows each
-//! lane by its distances alone, with the same tolerances (see [`SpanFrame`]).
+//! The answers do not depend on which cells a lane visits beyond those its segment reaches, nor
+//! on their order, so they are the single ray's, which are brute force's:
+//! - **Any hit.** Whether a ray is occluded depends only on reaching one leaf that holds a
+//!   primitive the ray hits (with `t <= t_max`), and the walk reaches every cell the segment
+//!   does, within the tolerances.
+//! - **Nearest hit.** A leaf's hit is only a candidate; a deferred cell is skipped only when it
+//!   begins (by a distance rounded down) beyond the candidate's distance plus the single-ray
+//!   walk's margin, and candidates are compared by `(t, primitive)`. The cell that holds brute
+//!   force's hit is therefore never skipped, whatever the order (the packet enters first the
+//!   child nearer for most of its lanes).
 
 use super::geo::{Hit, Lanes, Ray, RayPacket, Real};
 use super::traverse::{REL_TOL, STACK_SIZE};
@@ -45,39 +47,9 @@ fn lane_count(mask: LaneMask) -> u8 {
     COUNTS[(mask & ALL_LANES) as usize]
 }
 
-/// Per-lane points of the rays: `t` and the coordinates `p[axis]`, four lanes each.
-#[derive(Clone, Copy, Debug)]
-struct Points {
-    t: Lanes,
-    p: [Lanes; 3],
-}
-
-/// A deferred cell: the node, the lanes that enter it and their entry and exit points.
-#[derive(Clone, Copy, Debug)]
-struct Frame {
-    node: u32,
-    mask: LaneMask,
-    entry: Points,
-    exit: Points,
-}
-
-const fn empty_frame() -> Frame {
-    let zero = Points {
-        t: Lanes::ZERO,
-        p: [Lanes::ZERO; 3],
-    };
-    Frame {
-        node: 0,
-        mask: 0,
-        entry: zero,
-        exit: zero,
-    }
-}
-
 /// Per-lane constants of the walk (each lane's `RayFrame`, four lanes at a time).
 struct PacketFrame {
     origin: [Lanes; 3],
-    dir: [Lanes; 3],
     inv_dir: [Lanes; 3],
     tau: Lanes,
     tau_t: Lanes,
@@ -94,33 +66,14 @@ impl PacketFrame {
         let abs_min = |v: &[Lanes; 3]| v[0].abs().min(v[1].abs().min(v[2].abs()));
         PacketFrame {
             origin: packet.origin,
-            dir: packet.dir,
             inv_dir,
             tau,
             tau_t: tau * abs_min(&inv_dir),
         }
     }
 
-    /// `RayFrame::root_interval` for the lanes of `active`: the lanes that meet the tree's
-    /// padded box, and their entry and exit points.
-    fn root_interval(
-        &self,
-        tree: &Tree,
-        t_max: &[Real; LANES],
-        active: LaneMask,
-    ) -> (LaneMask, Points, Points) {
-        let (mask, t0, t1) = self.root_span(tree, t_max, active);
-        let from_origin = t0.eq(Lanes::splat(0.0));
-        let entry = self.points_at(t0);
-        let entry = Points {
-            t: t0,
-            p: [0, 1, 2].map(|a| Lanes::select(from_origin, self.origin[a], entry.p[a])),
-        };
-        (mask, entry, self.points_at(t1))
-    }
-
-    /// The distances of [`PacketFrame::root_interval`]: the lanes that meet the tree's padded
-    /// box, and where they enter and leave it.
+    /// `RayFrame::root_interval` for the lanes of `active`, as distances: the lanes that meet
+    /// the tree's padded box, and where they enter and leave it.
     #[inline(always)]
     fn root_span(
         &self,
@@ -152,111 +105,6 @@ impl PacketFrame {
         };
         (mask, t0, t1)
     }
-
-    /// Each lane's point at `t` (`RayFrame::point`).
-    #[inline(always)]
-    fn points_at(&self, t: Lanes) -> Points {
-        Points {
-            t,
-            p: [0, 1, 2].map(|a| self.origin[a] + self.dir[a] * t),
-        }
-    }
-
-    /// Each lane's point at `t` on the plane `axis k = split` (`RayFrame::point_on_plane`).
-    #[inline(always)]
-    fn points_on_plane(&self, t: Lanes, k: usize, split: Real) -> Points {
-        let mut q = self.points_at(t);
-        q.p[k] = Lanes::splat(split);
-        q
-    }
-}
-
-/// Which lanes enter which child at an inner node (`RayFrame::classify`'s first part). The
-/// masks only crossing needs are computed when the packet crosses, off the path of the steps
-/// that stay on one side.
-struct Sides {
-    left: LaneMask,
-    right: LaneMask,
-    /// Each lane's entry and exit coordinates on the split axis, and the split.
-    a: Lanes,
-    b: Lanes,
-    s: Lanes,
-}
-
-impl Sides {
-    /// Lanes whose whole segment lies within `tau` of the plane (they enter both children
-    /// with their interval unchanged).
-    #[inline(always)]
-    fn in_plane(&self, pf: &PacketFrame) -> LaneMask {
-        (self.a - self.s).abs().le(pf.tau) & (self.b - self.s).abs().le(pf.tau)
-    }
-
-    /// Lanes whose segment runs from left to right (entry coordinate below the exit's).
-    #[inline(always)]
-    fn to_right(&self) -> LaneMask {
-        self.a.lt(self.b)
-    }
-}
-
-#[inline(always)]
-fn sides(
-    pf: &PacketFrame,
-    k: usize,
-    split: Real,
-    mask: LaneMask,
-    entry: &Points,
-    exit: &Points,
-) -> Sides {
-    let (a, b) = (entry.p[k], exit.p[k]);
-    let s = Lanes::splat(split);
-    let (hi, lo) = (s + pf.tau, s - pf.tau);
-    Sides {
-        left: mask & (a.le(hi) | b.le(hi)),
-        right: mask & (a.ge(lo) | b.ge(lo)),
-        a,
-        b,
-        s,
-    }
-}
-
-/// The intervals of the crossing lanes in the two children, `RayFrame::classify`'s `Cross`
-/// case for every lane (other lanes of `mask` keep `entry` and `exit`; lanes outside it are
-/// never read): `(left entry, left exit, right entry, right exit)`.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn crossings(
-    pf: &PacketFrame,
-    k: usize,
-    split: Real,
-    mask: LaneMask,
-    cross_to_right: LaneMask,
-    cross_to_left: LaneMask,
-    entry: &Points,
-    exit: &Points,
-) -> [Points; 4] {
-    let inv = pf.inv_dir[k];
-    let t = (Lanes::splat(split) - pf.origin[k]) * inv;
-    let err = Lanes::splat(REL_TOL) * t.abs() + pf.tau * inv.abs();
-    let near_points = pf.points_on_plane((t + err).min(exit.t), k, split);
-    let far_points = pf.points_on_plane((t - err).max(entry.t), k, split);
-    // A coherent packet mostly crosses as one: every lane of `mask` the same way, and then no
-    // lane keeps its old point.
-    if cross_to_right == mask {
-        return [*entry, near_points, far_points, *exit];
-    }
-    if cross_to_left == mask {
-        return [far_points, *exit, *entry, near_points];
-    }
-    let pick = |m: LaneMask, yes: &Points, no: &Points| Points {
-        t: Lanes::select(m, yes.t, no.t),
-        p: [0, 1, 2].map(|q| Lanes::select(m, yes.p[q], no.p[q])),
-    };
-    [
-        pick(cross_to_left, &far_points, entry),
-        pick(cross_to_right, &near_points, exit),
-        pick(cross_to_right, &far_points, entry),
-        pick(cross_to_left, &near_points, exit),
-    ]
 }
 
 /// What a leaf does with the packet's lanes.
@@ -403,171 +251,13 @@ impl PacketVisitor for AnyHit {
     }
 }
 
-thread_local! {
-    /// This thread's packet stack, reused by every packet (as the single-ray walk's).
-    static STACK: RefCell<[Frame; STACK_SIZE]> = const { RefCell::new([empty_frame(); STACK_SIZE]) };
-}
-
-/// TA_rec^B over `tree` for the lanes of `active`, calling `visitor` on the leaves.
-fn walk<S, V>(
-    tree: &Tree,
-    prims: &S,
-    packet: &RayPacket,
-    t_max: &[Real; LANES],
-    active: LaneMask,
-    visitor: &mut V,
-) where
-    S: PrimitiveSet + ?Sized,
-    V: PacketVisitor,
-{
-    let pf = PacketFrame::new(tree, packet);
-    let (mask, entry, exit) = pf.root_interval(tree, t_max, active);
-    if mask == 0 {
-        return;
-    }
-    // The permutation shared by the lanes that remain.
-    let narrowed;
-    let packet = if mask == packet.active & ALL_LANES {
-        packet
-    } else {
-        narrowed = packet.narrowed(mask);
-        &narrowed
-    };
-    let start = Frame {
-        node: 0,
-        mask,
-        entry,
-        exit,
-    };
-    STACK.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut stack) => walk_from(tree, prims, packet, &pf, start, visitor, &mut stack),
-        Err(_) => {
-            let mut stack = [empty_frame(); STACK_SIZE];
-            walk_from(tree, prims, packet, &pf, start, visitor, &mut stack)
-        }
-    });
-}
-
-#[inline(always)]
-fn walk_from<S, V>(
-    tree: &Tree,
-    prims: &S,
-    packet: &RayPacket,
-    pf: &PacketFrame,
-    start: Frame,
-    visitor: &mut V,
-    stack: &mut [Frame; STACK_SIZE],
-) where
-    S: PrimitiveSet + ?Sized,
-    V: PacketVisitor,
-{
-    let nodes = &tree.nodes[..];
-    let Frame {
-        node: mut node_index,
-        mut mask,
-        mut entry,
-        mut exit,
-    } = start;
-    let mut done: LaneMask = 0;
-    let mut top = 0usize;
-    loop {
-        let node = nodes[node_index as usize];
-        if !node.is_leaf() {
-            let (k, split) = (node.axis(), node.split());
-            let s = sides(pf, k, split, mask, &entry, &exit);
-            let (left, right) = (node_index + 1, node.right_child());
-            match (s.left != 0, s.right != 0) {
-                // All lanes on one side: their intervals do not change.
-                (true, false) => (node_index, mask) = (left, s.left),
-                (false, true) => (node_index, mask) = (right, s.right),
-                (true, true) => {
-                    let cross = s.left & s.right & !s.in_plane(pf);
-                    let to_right = s.to_right();
-                    let (cross_to_right, cross_to_left) = (cross & to_right, cross & !to_right);
-                    // The child nearer for most crossing lanes first.
-                    let right_first = lane_count(cross_to_left) > lane_count(cross_to_right);
-                    let (near, far) = if right_first {
-                        ((right, s.right), (left, s.left))
-                    } else {
-                        ((left, s.left), (right, s.right))
-                    };
-                    if cross == 0 {
-                        stack[top] = Frame {
-                            node: far.0,
-                            mask: far.1,
-                            entry,
-                            exit,
-                        };
-                    } else {
-                        let [le, lx, re, rx] = crossings(
-                            pf,
-                            k,
-                            split,
-                            mask,
-                            cross_to_right,
-                            cross_to_left,
-                            &entry,
-                            &exit,
-                        );
-                        let ((ne, nx), (fe, fx)) = if right_first {
-                            ((re, rx), (le, lx))
-                        } else {
-                            ((le, lx), (re, rx))
-                        };
-                        stack[top] = Frame {
-                            node: far.0,
-                            mask: far.1,
-                            entry: fe,
-                            exit: fx,
-                        };
-                        (entry, exit) = (ne, nx);
-                    }
-                    top += 1;
-                    (node_index, mask) = near;
-                }
-                // Only NaN coordinates get here; such rays meet nothing.
-                (false, false) => mask = 0,
-            }
-            if mask != 0 {
-                continue;
-            }
-        } else {
-            let indices = &tree.prim_indices[node.leaf_range()];
-            if !indices.is_empty() {
-                done |= visitor.visit(prims, packet, indices, mask);
-            }
-        }
-        // Pop the next deferred cell that some lane still needs.
-        loop {
-            if top == 0 {
-                return;
-            }
-            top -= 1;
-            let f = &stack[top];
-            let m = visitor.wants(f.entry.t, pf, f.mask & !done);
-            if m != 0 {
-                (node_index, mask, entry, exit) = (f.node, m, f.entry, f.exit);
-                break;
-            }
-        }
-    }
-}
-
-/// The any-hit walk over distances alone, for shadow rays.
+/// The per-lane constants of the walk over distances (see the module's doc).
 ///
-/// Whether a ray is occluded does not depend on the order of the cells nor on which cell a hit
-/// is found in: any visited leaf that holds a primitive the ray hits (with `t <= t_max`) gives
-/// brute force's answer. So the walk need only visit every cell that the ray's segment reaches,
-/// within the tolerances below, and it can follow each lane by its distances `[t_entry,
-/// t_exit]` instead of carrying entry and exit points: the recursive walk over distances that
-/// TA_rec^B refines (TA_rec^A in Havran's thesis), with a third of the stack traffic and no
-/// points to compute at a crossing.
-///
-/// # Tolerances (the same as the point walk's)
+/// # Tolerances (the single-ray walk's)
 /// A lane moving forward on axis `k` (`1/d_k >= 0`) stays in the left child while its
 /// coordinate is at most `s + tau`, so up to `t = (s + tau - o_k) / d_k`, and is in the right
 /// child from `t = (s - tau - o_k) / d_k` on (a lane moving backward, the other way round).
-/// These are the point walk's coordinate tolerance `tau`, on both sides, and each distance is
+/// These are the single-ray walk's coordinate tolerance `tau`, on both sides, and each distance is
 /// widened by `REL_TOL` relative for the rounding of the product. A ray parallel to the plane
 /// (`1/d_k` infinite) gets `+-inf`, so it stays on its side unless it lies within `tau` of the
 /// plane, where it visits both children whole, as Havran's rule for rays in the plane; a NaN
@@ -645,14 +335,15 @@ thread_local! {
     static SPAN_STACK: RefCell<[SpanEntry; STACK_SIZE]> = const { RefCell::new([EMPTY_SPAN; STACK_SIZE]) };
 }
 
-/// The any-hit walk ([`SpanFrame`]) for the lanes of `active`.
-fn any_hit_walk<S: PrimitiveSet + ?Sized>(
+/// The walk over distances ([`SpanFrame`]) for the lanes of `active`, calling `visitor` on
+/// the leaves.
+fn span_walk<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
     tree: &Tree,
     prims: &S,
     packet: &RayPacket,
     t_max: &[Real; LANES],
     active: LaneMask,
-    visitor: &mut AnyHit,
+    visitor: &mut V,
 ) {
     let pf = PacketFrame::new(tree, packet);
     let (mask, entry, exit) = pf.root_span(tree, t_max, active);
@@ -674,22 +365,24 @@ fn any_hit_walk<S: PrimitiveSet + ?Sized>(
         exit,
     };
     SPAN_STACK.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut stack) => any_hit_from(tree, prims, packet, &sf, start, visitor, &mut stack),
+        Ok(mut stack) => span_walk_from(tree, prims, packet, &pf, &sf, start, visitor, &mut stack),
         Err(_) => {
             let mut stack = [EMPTY_SPAN; STACK_SIZE];
-            any_hit_from(tree, prims, packet, &sf, start, visitor, &mut stack)
+            span_walk_from(tree, prims, packet, &pf, &sf, start, visitor, &mut stack)
         }
     });
 }
 
 #[inline(always)]
-fn any_hit_from<S: PrimitiveSet + ?Sized>(
+#[allow(clippy::too_many_arguments)]
+fn span_walk_from<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
     tree: &Tree,
     prims: &S,
     packet: &RayPacket,
+    pf: &PacketFrame,
     sf: &SpanFrame,
     start: SpanEntry,
-    visitor: &mut AnyHit,
+    visitor: &mut V,
     stack: &mut [SpanEntry; STACK_SIZE],
 ) {
     let nodes = &tree.nodes[..];
@@ -723,20 +416,24 @@ fn any_hit_from<S: PrimitiveSet + ?Sized>(
                 ),
                 None => {
                     let f = sf.forward[k];
-                    (
-                        (
-                            left,
-                            (near & f) | (far & !f),
-                            Lanes::select(f, entry, far_entry),
-                            Lanes::select(f, near_exit, exit),
-                        ),
-                        (
-                            right,
-                            (far & f) | (near & !f),
-                            Lanes::select(f, far_entry, entry),
-                            Lanes::select(f, exit, near_exit),
-                        ),
-                    )
+                    let to_left = (
+                        left,
+                        (near & f) | (far & !f),
+                        Lanes::select(f, entry, far_entry),
+                        Lanes::select(f, near_exit, exit),
+                    );
+                    let to_right = (
+                        right,
+                        (far & f) | (near & !f),
+                        Lanes::select(f, far_entry, entry),
+                        Lanes::select(f, exit, near_exit),
+                    );
+                    // The child nearer for most lanes first.
+                    if 2 * lane_count(mask & f) >= lane_count(mask) {
+                        (to_left, to_right)
+                    } else {
+                        (to_right, to_left)
+                    }
                 }
             };
             match (first.1 != 0, second.1 != 0) {
@@ -772,7 +469,7 @@ fn any_hit_from<S: PrimitiveSet + ?Sized>(
             }
             top -= 1;
             let f = &stack[top];
-            let m = f.mask & !done;
+            let m = visitor.wants(f.entry, pf, f.mask & !done);
             if m != 0 {
                 (node_index, mask, entry, exit) = (f.node, m, f.entry, f.exit);
                 break;
@@ -813,7 +510,7 @@ impl Tree {
             u: zero,
             v: zero,
         };
-        walk(self, prims, packet, t_max, active, &mut v);
+        span_walk(self, prims, packet, t_max, active, &mut v);
         v.hits()
     }
 
@@ -850,7 +547,7 @@ impl Tree {
             skip_bits: skipped().fold(0, |bits, &s| bits | 1 << (s % 64)),
             hit: [None; LANES],
         };
-        any_hit_walk(self, prims, packet, t_max, active, &mut v);
+        span_walk(self, prims, packet, t_max, active, &mut v);
         v.hit
     }
 }

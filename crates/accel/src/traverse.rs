@@ -80,7 +80,7 @@ impl<'a> RayFrame<'a> {
         let tau = REL_TOL * (ray.origin.abs().max_element() + tree.scale);
         // `tau / max |d|`, as a product: `min |1/d|` is the rounded `1 / max |d|` exactly, so
         // this is that quotient within an ulp, without a division on the way to the first
-        // node (the packet walk computes the same).
+        // node (the packet walk's margin uses the same product).
         let tau_t = tau * ray.inv_dir.abs().min_element();
         RayFrame {
             ray,
