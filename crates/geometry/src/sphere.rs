@@ -63,7 +63,7 @@ impl Sphere {
 impl Sphere {
     /// [`Sphere::intersect_precise`] for the lanes of `mask` at once: the same operations
     /// lane by lane, so the same answers: the hits with `0 < t <= t_max`.
-    #[inline]
+    #[inline(always)]
     pub fn intersect_packet(&self, p: &RayPacket, t_max: Lanes, mask: Mask4) -> PacketHits {
         let c3 = self.center.to_array();
         let f: [Lanes; 3] = std::array::from_fn(|a| p.origin[a] - Lanes::splat(c3[a]));

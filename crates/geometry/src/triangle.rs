@@ -103,7 +103,7 @@ impl Triangle {
     /// once when the rays share the test's axis permutation ([`Triangle::intersect_sheared`]),
     /// the single-ray test for the lanes that does not decide and for packets that do not
     /// share it. The same answers as the single-ray test, lane for lane.
-    #[inline]
+    #[inline(always)]
     pub fn intersect_packet(&self, p: &RayPacket, t_max: Lanes, mask: Mask4) -> PacketHits {
         // (Only for the rare lanes that need it: no per-test unpacking of `t_max`.)
         let one_by_one = |lanes: Mask4| {
@@ -129,7 +129,7 @@ impl Triangle {
     /// Returns the hits with `0 < t <= t_max`, and the lanes this test leaves to the
     /// single-ray one: those where an edge function is exactly zero (the f64 recomputation and
     /// the edge-ownership rule).
-    #[inline]
+    #[inline(always)]
     pub fn intersect_sheared(
         &self,
         packet: &RayPacket,

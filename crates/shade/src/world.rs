@@ -550,8 +550,9 @@ impl PrimitiveSet for World {
         h.map(|h| Hit::new(i, h))
     }
 
-    /// The four-lane triangle and sphere tests (see [`Triangle::intersect_packet`]).
-    #[inline]
+    /// The four-lane triangle and sphere tests (see [`Triangle::intersect_packet`]), inlined
+    /// into the walks' leaf loops: no call, and the hits stay in registers.
+    #[inline(always)]
     fn intersect_packet(
         &self,
         i: u32,
