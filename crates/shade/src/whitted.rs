@@ -399,15 +399,19 @@ impl<'a> Whitted<'a> {
                 if samples.away >> l & 1 != 0 {
                     skip[l] = sh.convex_prim;
                 }
-                if slot != NO_OCCLUDER
-                    && slot != skip[l]
-                    && w.intersect(slot, &samples.packet.ray(l), samples.t_max[l])
-                        .is_some()
-                {
+                if slot != NO_OCCLUDER && slot != skip[l] {
                     cached |= 1 << l;
                 } else {
                     trace |= 1 << l;
                 }
+            }
+            if cached != 0 {
+                // The last occluder, tested against those lanes at once (the packet test gives
+                // each lane the single-ray test's answer).
+                let t_max = Lanes::from_array(samples.t_max);
+                let blocked = w.intersect_packet(slot, &samples.packet, t_max, cached).mask;
+                trace |= cached & !blocked;
+                cached &= blocked;
             }
             let mut occluded = cached;
             if trace != 0 {
