@@ -92,7 +92,14 @@ pub const DEFAULT_BINS: u32 = 128;
 /// balls 1.39M -> 0.89M nodes, steps -1.7 %, tests +8 %, render unchanged (median -3 %); 1e-5
 /// costs tree +80 % tests. The exact build ([`KdBuild::Exact`]) keeps the paper's rule (a leaf
 /// only when no plane beats `C_I N`).
-pub const MIN_GAIN: f64 = 1e-6;
+///
+/// That was 1e-6. Once the packet walk followed distances instead of points, a step cost less
+/// against a test, and 2e-6 won (2 threads, 1024x1024, min of 11 interleaved runs): tree 119k ->
+/// 88k nodes, tests +7.8 %, steps -0.5 %, build 0.090 -> 0.074 s, render 0.204 -> 0.200 s;
+/// balls 918k -> 761k nodes, tests +6 %, steps -0.9 %, build 0.378 -> 0.355 s, render 0.926 ->
+/// 0.896 s (min of 5); ships unchanged. 3e-6 and 4e-6 built faster still (tree 0.069 and
+/// 0.063 s) but rendered slower (balls 0.951 s at 3e-6, tree 0.213 s at 4e-6).
+pub const MIN_GAIN: f64 = 2e-6;
 
 /// Options of the kd-tree build.
 #[derive(Clone, Copy, Debug, PartialEq)]
