@@ -57,6 +57,7 @@ struct PacketFrame {
 
 impl PacketFrame {
     /// `RayFrame::new` for every lane.
+    #[inline(always)]
     fn new(tree: &Tree, packet: &RayPacket) -> Self {
         let inv_dir = packet.inv_dir;
         // `Vec3::max_element` of the absolute values: `x.max(y.max(z))`.
@@ -279,6 +280,7 @@ struct SpanFrame {
 }
 
 impl SpanFrame {
+    #[inline(always)]
     fn new(pf: &PacketFrame, active: LaneMask) -> Self {
         let zero = Lanes::splat(0.0);
         let forward_lanes = pf.inv_dir.map(|inv| inv.ge(zero));
