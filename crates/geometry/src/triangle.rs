@@ -140,8 +140,9 @@ impl Triangle {
         let [kx, ky, kz] = p.k;
         let [sx, sy, sz] = p.shear;
         // `(v - origin)[k]` per lane, then sheared: the scalar test's `a`, `b`, `c`.
-        let sheared = |q: Vec3| {
-            let q = q.to_array();
+        // (Read in place by index: a copy of the vertex would go through the stack.)
+        let sheared = |q: &Vec3| {
+            let q: &[Real; 3] = q.as_ref();
             let rel = |k: usize, o: Lanes| Lanes::splat(q[k]) - o;
             let (x, y, z) = (
                 rel(kx, p.origin[0]),
@@ -150,9 +151,9 @@ impl Triangle {
             );
             (x - sx * z, y - sy * z, z)
         };
-        let (ax, ay, a_z) = sheared(self.v[0]);
-        let (bx, by, b_z) = sheared(self.v[1]);
-        let (cx, cy, c_z) = sheared(self.v[2]);
+        let (ax, ay, a_z) = sheared(&self.v[0]);
+        let (bx, by, b_z) = sheared(&self.v[1]);
+        let (cx, cy, c_z) = sheared(&self.v[2]);
         let u = cx * by - cy * bx;
         let v = ax * cy - ay * cx;
         let w = bx * ay - by * ax;
