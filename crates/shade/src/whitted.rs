@@ -409,7 +409,9 @@ impl<'a> Whitted<'a> {
                 // The last occluder, tested against those lanes at once (the packet test gives
                 // each lane the single-ray test's answer).
                 let t_max = Lanes::from_array(samples.t_max);
-                let blocked = w.intersect_packet(slot, &samples.packet, t_max, cached).mask;
+                let blocked = w
+                    .intersect_packet(slot, &samples.packet, t_max, cached)
+                    .mask;
                 trace |= cached & !blocked;
                 cached &= blocked;
             }
