@@ -24,7 +24,7 @@
 //!   force's hit is therefore never skipped, whatever the order (the packet enters first the
 //!   child nearer for most of its lanes).
 
-use super::geo::{Hit, Lanes, Ray, RayPacket, Real};
+use super::geo::{Hit, Lanes, RayPacket, Real};
 use super::traverse::{REL_TOL, STACK_SIZE};
 use super::tree::Tree;
 use super::PrimitiveSet;
@@ -481,21 +481,8 @@ fn span_walk_from<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
 }
 
 impl Tree {
-    /// [`Tree::nearest`] for each lane of `active` (other lanes get `None`): `rays[l]` up to
-    /// `t_max[l]`, each answer the single ray's.
-    pub fn nearest_packet<S: PrimitiveSet + ?Sized>(
-        &self,
-        prims: &S,
-        rays: &[Ray; LANES],
-        t_max: &[Real; LANES],
-        active: LaneMask,
-    ) -> [Option<Hit>; LANES] {
-        let packet = RayPacket::new(rays, active & ALL_LANES);
-        self.nearest_of_packet(prims, &packet, t_max, active)
-    }
-
-    /// [`Tree::nearest_packet`] for a packet made from lanes ([`RayPacket::from_lanes`]);
-    /// `active` must be a subset of the packet's own lanes.
+    /// [`Tree::nearest`] for each lane of `active` of a packet (other lanes get `None`), each
+    /// answer the single ray's; `active` must be a subset of the packet's own lanes.
     pub fn nearest_of_packet<S: PrimitiveSet + ?Sized>(
         &self,
         prims: &S,
@@ -516,23 +503,9 @@ impl Tree {
         v.hits()
     }
 
-    /// [`Tree::occluder`] for each lane of `active` (other lanes get `None`), lane `l`
-    /// skipping `skip[l]`. Whether a lane is occluded is the single ray's answer; which
-    /// occluder is named may differ.
-    pub fn occluder_packet<S: PrimitiveSet + ?Sized>(
-        &self,
-        prims: &S,
-        rays: &[Ray; LANES],
-        t_max: &[Real; LANES],
-        active: LaneMask,
-        skip: &[u32; LANES],
-    ) -> [Option<u32>; LANES] {
-        let packet = RayPacket::new(rays, active & ALL_LANES);
-        self.occluder_of_packet(prims, &packet, t_max, active, skip)
-    }
-
-    /// [`Tree::occluder_packet`] for a packet made from lanes ([`RayPacket::from_lanes`]);
-    /// `active` must be a subset of the packet's own lanes.
+    /// [`Tree::occluder`] for each lane of `active` of a packet (other lanes get `None`), lane
+    /// `l` skipping `skip[l]`; `active` must be a subset of the packet's own lanes. Whether a
+    /// lane is occluded is the single ray's answer; which occluder is named may differ.
     pub fn occluder_of_packet<S: PrimitiveSet + ?Sized>(
         &self,
         prims: &S,
