@@ -120,7 +120,7 @@ trait PacketVisitor {
     ) -> LaneMask;
 
     /// The lanes of `mask` for which a cell entered at `t_entry` may still matter.
-    fn wants(&self, t_entry: Lanes, pf: &PacketFrame, mask: LaneMask) -> LaneMask;
+    fn wants(&self, t_entry: Lanes, sf: &SpanFrame, mask: LaneMask) -> LaneMask;
 }
 
 /// The nearest hit per lane so far, four lanes at once.
@@ -191,10 +191,10 @@ impl PacketVisitor for Nearest {
     }
 
     #[inline(always)]
-    fn wants(&self, t_entry: Lanes, pf: &PacketFrame, mask: LaneMask) -> LaneMask {
+    fn wants(&self, t_entry: Lanes, sf: &SpanFrame, mask: LaneMask) -> LaneMask {
         // `t_entry <= b.t + RayFrame::margin(b.t)` for lanes with a candidate `b`.
         let t = self.t_limit;
-        let limit = t + (Lanes::splat(REL_TOL) * t.abs() + pf.tau_t);
+        let limit = t + (Lanes::splat(REL_TOL) * t.abs() + sf.tau_t);
         mask & (!self.found | t_entry.le(limit))
     }
 }
@@ -247,7 +247,7 @@ impl PacketVisitor for AnyHit {
     }
 
     #[inline(always)]
-    fn wants(&self, _t_entry: Lanes, _pf: &PacketFrame, mask: LaneMask) -> LaneMask {
+    fn wants(&self, _t_entry: Lanes, _sf: &SpanFrame, mask: LaneMask) -> LaneMask {
         mask
     }
 }
@@ -268,6 +268,8 @@ struct SpanFrame {
     /// larger (the smaller) of `x` times the two.
     inv_up: [Lanes; 3],
     inv_down: [Lanes; 3],
+    /// `RayFrame`'s `tau_t`, for the margin beyond a candidate.
+    tau_t: Lanes,
     /// `o_k - tau` for forward lanes, `o_k + tau` for backward ones: `(s - near_origin) / d_k` is
     /// where a lane leaves the near child.
     near_origin: [Lanes; 3],
@@ -289,6 +291,7 @@ impl SpanFrame {
         SpanFrame {
             inv_up: pf.inv_dir.map(|inv| inv * up),
             inv_down: pf.inv_dir.map(|inv| inv * down),
+            tau_t: pf.tau_t,
             near_origin: [0, 1, 2].map(|k| pf.origin[k] - signed_tau[k]),
             far_origin: [0, 1, 2].map(|k| pf.origin[k] + signed_tau[k]),
             forward: forward_lanes,
@@ -367,21 +370,19 @@ fn span_walk<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
         exit,
     };
     SPAN_STACK.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut stack) => span_walk_from(tree, prims, packet, &pf, &sf, start, visitor, &mut stack),
+        Ok(mut stack) => span_walk_from(tree, prims, packet, &sf, start, visitor, &mut stack),
         Err(_) => {
             let mut stack = [EMPTY_SPAN; STACK_SIZE];
-            span_walk_from(tree, prims, packet, &pf, &sf, start, visitor, &mut stack)
+            span_walk_from(tree, prims, packet, &sf, start, visitor, &mut stack)
         }
     });
 }
 
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn span_walk_from<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
     tree: &Tree,
     prims: &S,
     packet: &RayPacket,
-    pf: &PacketFrame,
     sf: &SpanFrame,
     start: SpanEntry,
     visitor: &mut V,
@@ -471,7 +472,7 @@ fn span_walk_from<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
             }
             top -= 1;
             let f = &stack[top];
-            let m = visitor.wants(f.entry, pf, f.mask & !done);
+            let m = visitor.wants(f.entry, sf, f.mask & !done);
             if m != 0 {
                 (node_index, mask, entry, exit) = (f.node, m, f.entry, f.exit);
                 break;
