@@ -73,7 +73,7 @@ fn choose<S: PrimitiveSet + ?Sized>(
     // cuts `j / bins` of the extent off, so its half areas are `cap + step j` and
     // `cap + step (bins - j)`: a few operations per plane, and the cost itself (with the
     // plane's f32 position) only for the winner.
-    let mut best: Option<(f64, usize, usize, usize, usize)> = None;
+    let mut best: Option<(f64, usize, Real, usize, usize)> = None;
     for k in 0..3 {
         let (lo, hi) = (cell.min[k], cell.max[k]);
         if !(hi > lo) {
@@ -91,14 +91,14 @@ fn choose<S: PrimitiveSet + ?Sized>(
             let cut = j as f64;
             let weight = (cap + step * cut) * f64::from(n_l)
                 + (cap + step * (bins as f64 - cut)) * f64::from(n_r);
-            if best.is_none_or(|b| weight < b.0) && plane(lo, hi, j, bins).is_some() {
-                best = Some((weight, k, j, n_l as usize, n_r as usize));
+            if best.is_none_or(|b| weight < b.0) {
+                if let Some(pos) = plane(lo, hi, j, bins) {
+                    best = Some((weight, k, pos, n_l as usize, n_r as usize));
+                }
             }
         }
     }
-    let (_, k, j, n_l, n_r) = best?;
-    let (lo, hi) = (cell.min[k], cell.max[k]);
-    let pos = plane(lo, hi, j, bins)?;
+    let (_, k, pos, n_l, n_r) = best?;
     let choice = SplitChoice {
         cost: b.cost.axis(cell, k).split(pos, n_l, n_r),
         axis: k,
