@@ -1,8 +1,14 @@
+//! Work counters of a query: Havran's N_TS (traversal steps) and N_IT (intersection tests).
+
 /// Counts the work of a query: Havran's N_TS (traversal steps) and N_IT (intersection tests).
 ///
 /// Queries are generic over the counter, so the uncounted path ([`NoCount`]) compiles to the same
 /// code as if counting did not exist.
 pub trait Counter {
+    /// Whether this counter counts: callers that trace differently when counting (ray by ray,
+    /// without caches whose hits depend on what a thread traced before) branch on this constant,
+    /// which the compiler folds away.
+    const COUNTS: bool;
     fn traversal_step(&mut self);
     fn intersection_test(&mut self);
 }
@@ -12,6 +18,7 @@ pub trait Counter {
 pub struct NoCount;
 
 impl Counter for NoCount {
+    const COUNTS: bool = false;
     #[inline(always)]
     fn traversal_step(&mut self) {}
     #[inline(always)]
@@ -26,6 +33,7 @@ pub struct RayCounts {
 }
 
 impl Counter for RayCounts {
+    const COUNTS: bool = true;
     #[inline(always)]
     fn traversal_step(&mut self) {
         self.traversal_steps += 1;

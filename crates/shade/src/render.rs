@@ -65,7 +65,7 @@ fn render_with<C: WorkCounter + Send>(
             let tw = (x1 - x0) as usize;
             let mut buf = [Vec3::ZERO; (MAX_TILE_SIZE * MAX_TILE_SIZE) as usize];
             let mut tally = Tally::<C>::default();
-            if std::mem::size_of::<C>() == 0 && LANES_ARE_SIMD {
+            if !C::COUNTS && LANES_ARE_SIMD {
                 // Not counting work: 2x2 blocks of pixels as ray packets (same colours). Where
                 // the lanes are arrays (targets without SSE) packets lose to single rays: with
                 // f64 lanes as arrays, tree rendered in 0.80 s against 0.55 s ray by ray.

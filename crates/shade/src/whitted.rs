@@ -90,8 +90,8 @@ impl<'a> Whitted<'a> {
     ///
     /// Shadow rays first test the light's last occluder on this thread (see `Occluders`),
     /// except when the counter counts work: traversal steps and intersection tests measure the
-    /// accelerator, and must not depend on which pixels a thread traced before. (A counter that
-    /// counts is one with state; [`accel::NoCount`] has none.)
+    /// accelerator, and must not depend on which pixels a thread traced before
+    /// ([`accel::Counter::COUNTS`]).
     /// The colour of pixel `(x, y)`: the mean radiance of the primary rays through the
     /// `samples` offsets in it (see [`sample_offsets`](crate::sample_offsets)), added in order;
     /// one sample is traced as is. [`render`](super::render) and row-sampled measurements share
@@ -116,7 +116,7 @@ impl<'a> Whitted<'a> {
 
     #[inline]
     pub fn trace<C: Counter>(&self, ray: &Ray, tally: &mut Tally<C>) -> Color {
-        if std::mem::size_of::<C>() != 0 {
+        if C::COUNTS {
             return self.radiance(ray, 0, tally, None);
         }
         OCCLUDERS.with(|cell| match cell.try_borrow_mut() {
