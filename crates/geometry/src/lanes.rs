@@ -4,8 +4,18 @@
 //! Every operation gives, lane for lane, the value of the scalar operation it replaces (`+`,
 //! `-`, `*`, `f32::min`, `f32::max`, `f32::abs`, the comparisons), NaN included, so that a
 //! packet decides exactly as the single ray would. (Only the sign of a zero that `min` or `max`
-//! picks between `0.0` and `-0.0` may differ, which IEEE leaves open and no comparison sees.) Comparisons return a lane mask: bit `l` set
-//! when lane `l` compares true.
+//! picks between `0.0` and `-0.0` may differ, which IEEE leaves open and no comparison sees.)
+//! Comparisons return a lane mask: bit `l` set when lane `l` compares true.
+//!
+//! The lanes are written here rather than taken from `wide` or `pulp`. `wide` compiles the same
+//! SSE2 instructions with the same results, but its current releases need a newer Rust than the
+//! workspace's 1.87, it leaves the NaN rule of its one-instruction `fast_min`/`fast_max`
+//! unspecified (the walks rely on "NaN gives the second operand", which spelled out costs four
+//! instructions there), it has no f32/f64 lane conversions nor f64 to i32 truncation, and its
+//! f64 select from a lane bitmask made a walk-like kernel a third slower. `pulp` dispatches at
+//! run time to AVX2, AVX-512 or scalar code of varying width, which does not suit a four-ray
+//! packet whose answers must be the same on every machine, and its fixed-width SSE form is these
+//! intrinsics behind a token that itself needs `unsafe` to make.
 
 /// Bit `l` set for each lane `l` of four.
 pub type Mask4 = u32;
