@@ -138,7 +138,8 @@ mod tests {
     #[test]
     fn slab_with_zero_and_negative_zero_directions() {
         let b = unit();
-        for dz in [0.0f32, -0.0] {
+        let zeros: [Real; 2] = [0.0, -0.0];
+        for dz in zeros {
             // Inside the x/y slabs, moving along +x with a zero (or -0) z component.
             let r = Ray::new(Vec3::new(-1.0, 0.5, 0.5), Vec3::new(1.0, 0.0, dz));
             assert_eq!(b.intersect_ray(&r, 0.0, Real::INFINITY), Some((1.0, 2.0)));
@@ -153,7 +154,8 @@ mod tests {
     #[test]
     fn slab_with_origin_on_a_face_and_zero_direction_is_inside() {
         let b = unit();
-        for (z, dz) in [(0.0f32, 0.0f32), (0.0, -0.0), (1.0, 0.0), (1.0, -0.0)] {
+        let faces: [(Real, Real); 4] = [(0.0, 0.0), (0.0, -0.0), (1.0, 0.0), (1.0, -0.0)];
+        for (z, dz) in faces {
             let r = Ray::new(Vec3::new(-1.0, 0.5, z), Vec3::new(1.0, 0.0, dz));
             // 0 * inf is NaN on the z slab: the ray lies in the face, which belongs to the box.
             assert_eq!(

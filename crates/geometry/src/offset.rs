@@ -128,7 +128,8 @@ mod tests {
 
     #[test]
     fn offset_moves_to_the_normal_side_at_every_scale() {
-        for scale in [1e-3f32, 1.0, 1e3, 1e6] {
+        let scales: [Real; 4] = [1e-3, 1.0, 1e3, 1e6];
+        for scale in scales {
             let p = Vec3::new(0.3, -0.7, 0.5) * scale;
             let n = Vec3::new(0.2, -1.0, 0.4);
             let q = offset_ray_origin(p, n, HIT_POINT_REL_ERROR * p.abs().max_element());

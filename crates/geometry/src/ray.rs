@@ -207,29 +207,30 @@ impl ShearedLanes {
 
 #[cfg(test)]
 mod tests {
-    use crate::single::{Ray, RayPacket, Vec3};
+    use super::super::RealBits;
+    use super::*;
     use proptest::prelude::*;
 
     /// Every field of a ray, as bits.
-    fn bits(r: &Ray) -> ([u32; 9], [usize; 3], [u32; 3]) {
-        let v = [r.origin, r.dir, r.inv_dir].map(|v| v.to_array().map(f32::to_bits));
+    fn bits(r: &Ray) -> ([RealBits; 9], [usize; 3], [RealBits; 3]) {
+        let v = [r.origin, r.dir, r.inv_dir].map(|v| v.to_array().map(Real::to_bits));
         (
             [v[0], v[1], v[2]].concat().try_into().unwrap(),
             [r.kx, r.ky, r.kz],
-            [r.sx, r.sy, r.sz].map(f32::to_bits),
+            [r.sx, r.sy, r.sz].map(Real::to_bits),
         )
     }
 
     /// Components that tie in magnitude, change sign or vanish, where the permutation's choice
     /// is decided by its tie rules.
-    fn component() -> impl Strategy<Value = f32> {
+    fn component() -> impl Strategy<Value = Real> {
         prop_oneof![
-            Just(1.0f32),
+            Just(1.0 as Real),
             Just(-1.0),
             Just(0.0),
             Just(-0.0),
             Just(0.5),
-            -2.0f32..2.0
+            -2.0 as Real..2.0
         ]
     }
 
@@ -239,7 +240,7 @@ mod tests {
         #[test]
         fn lanes_rebuild_their_rays_and_share_their_permutation(
             d in prop::array::uniform4(prop::array::uniform3(component())),
-            o in prop::array::uniform4(prop::array::uniform3(-5.0f32..5.0)),
+            o in prop::array::uniform4(prop::array::uniform3(-5.0 as Real..5.0)),
             active in 0u32..16,
         ) {
             let rays: [Ray; 4] = std::array::from_fn(|l| {
@@ -258,8 +259,8 @@ mod tests {
                 prop_assert_eq!(s.k, k(&rays[first]));
                 for &l in &lanes {
                     let r = &rays[l];
-                    let at = |v: &[crate::single::Lanes; 3]| v.map(|c| c.to_array()[l].to_bits());
-                    prop_assert_eq!(at(&s.shear), [r.sx, r.sy, r.sz].map(f32::to_bits));
+                    let at = |v: &[Lanes; 3]| v.map(|c| c.to_array()[l].to_bits());
+                    prop_assert_eq!(at(&s.shear), [r.sx, r.sy, r.sz].map(Real::to_bits));
                     prop_assert_eq!(at(&s.origin), [r.kx, r.ky, r.kz].map(|a| r.origin[a].to_bits()));
                 }
                 // Narrowed to one lane, the permutation is that lane's.

@@ -132,18 +132,25 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// The spacing of `Real`s just above `x` (positive).
+    fn ulp(x: Real) -> Real {
+        Real::from_bits(x.to_bits() + 1) - x
+    }
+
     #[test]
     fn small_sphere_far_away_is_hit_where_it_is() {
         // Radius 1 at distance 1e5: the textbook discriminant loses all its bits here in f32.
         let s = Sphere::new(Vec3::new(0.0, 0.0, 1.0e5), 1.0);
         let r = Ray::new(Vec3::ZERO, Vec3::Z);
         let h = s.intersect_precise(&r, Real::INFINITY).expect("hit");
-        assert!((h.t - (1.0e5 - 1.0)).abs() <= 0.02, "t = {}", h.t);
+        // Two and a half spacings of the sphere's distance (0.02 in f32).
+        let tol = 2.5 * ulp(1.0e5);
+        assert!((h.t - (1.0e5 - 1.0)).abs() <= tol, "t = {}", h.t);
         // Off-centre by 0.5: the hit is at 1e5 - sqrt(0.75).
         let r = Ray::new(Vec3::new(0.5, 0.0, 0.0), Vec3::Z);
         let h = s.intersect_precise(&r, Real::INFINITY).expect("hit");
         assert!(
-            (h.t - (1.0e5 - 0.75f32.sqrt())).abs() <= 0.02,
+            (h.t - (1.0e5 - Real::sqrt(0.75))).abs() <= tol,
             "t = {}",
             h.t
         );
@@ -153,7 +160,7 @@ mod tests {
         // Not normalised: the same point, half the parameter.
         let r = Ray::new(Vec3::ZERO, Vec3::Z * 2.0);
         let h = s.intersect_precise(&r, Real::INFINITY).unwrap();
-        assert!((h.t * 2.0 - (1.0e5 - 1.0)).abs() <= 0.02);
+        assert!((h.t * 2.0 - (1.0e5 - 1.0)).abs() <= tol);
     }
 
     #[test]
@@ -162,12 +169,14 @@ mod tests {
         let s = Sphere::new(Vec3::new(0.0, 0.0, -1.0e6 - 1.0), 1.0e6);
         let r = Ray::new(Vec3::ZERO, -Vec3::Z);
         let h = s.intersect_precise(&r, Real::INFINITY).expect("hit");
-        // f32 spacing at 1e6 is 0.0625, the bound of any f32 representation of this sphere.
-        assert!((h.t - 1.0).abs() <= 0.07, "t = {}", h.t);
+        // About the spacing of `Real`s at 1e6 (0.0625 in f32), the bound of any representation
+        // of this sphere.
+        let tol = 1.1 * ulp(1.0e6);
+        assert!((h.t - 1.0).abs() <= tol, "t = {}", h.t);
         let r = Ray::new(Vec3::new(100.0, 0.0, 0.0), -Vec3::Z);
         let h = s.intersect_precise(&r, Real::INFINITY).expect("hit");
-        let expect = 1.0 + (1.0e6f64 - (1.0e12f64 - 1.0e4).sqrt()) as f32;
-        assert!((h.t - expect).abs() <= 0.07, "t = {} vs {}", h.t, expect);
+        let expect = 1.0 + (1.0e6f64 - (1.0e12f64 - 1.0e4).sqrt()) as Real;
+        assert!((h.t - expect).abs() <= tol, "t = {} vs {}", h.t, expect);
     }
 
     #[test]
@@ -183,8 +192,8 @@ mod tests {
         assert!(s.intersect_precise(&r, 1.5).is_none());
     }
 
-    fn coordinate() -> impl Strategy<Value = f32> {
-        prop_oneof![(-6i32..=6).prop_map(|i| i as f32 * 0.5), -4.0f32..4.0]
+    fn coordinate() -> impl Strategy<Value = Real> {
+        prop_oneof![(-6i32..=6).prop_map(|i| i as Real * 0.5), -4.0 as Real..4.0]
     }
 
     proptest! {
@@ -192,11 +201,11 @@ mod tests {
         /// origins inside, on and outside the sphere, tangent and axis-parallel rays.
         #[test]
         fn packet_test_equals_the_single_ray_test(
-            c in prop::array::uniform3(coordinate()), r in prop_oneof![Just(1.0f32), 0.01f32..3.0],
+            c in prop::array::uniform3(coordinate()), r in prop_oneof![Just(1.0 as Real), 0.01 as Real..3.0],
             // Offsets of the origins from the centre: on the unit sphere (r = 1) often.
-            o in prop::array::uniform4(prop::array::uniform3(prop_oneof![Just(0.0f32), Just(1.0), Just(-1.0), coordinate()])),
-            d in prop::array::uniform4(prop::array::uniform3(prop_oneof![Just(0.0f32), Just(1.0), Just(-1.0), -1.0f32..1.0])),
-            t_max in prop_oneof![Just(Real::INFINITY), 0.5f32..10.0],
+            o in prop::array::uniform4(prop::array::uniform3(prop_oneof![Just(0.0 as Real), Just(1.0), Just(-1.0), coordinate()])),
+            d in prop::array::uniform4(prop::array::uniform3(prop_oneof![Just(0.0 as Real), Just(1.0), Just(-1.0), -1.0 as Real..1.0])),
+            t_max in prop_oneof![Just(Real::INFINITY), 0.5 as Real..10.0],
             mask in 0u32..16,
         ) {
             let s = Sphere::new(c.into(), r);
@@ -205,7 +214,7 @@ mod tests {
                 let origin = s.center + Vec3::from(o[l]);
                 Ray::new(origin, if d.length() > 1e-3 { d } else { Vec3::X })
             });
-            let packet = crate::single::RayPacket::new(&rays, mask);
+            let packet = RayPacket::new(&rays, mask);
             let limits = [t_max, t_max * 0.5, t_max, t_max * 2.0];
             let hits = s.intersect_packet(&packet, Lanes::from_array(limits), mask);
             let (hit, t) = (hits.mask, hits.t);
@@ -225,8 +234,8 @@ mod tests {
 
         #[test]
         fn hit_point_is_on_the_sphere(
-            c in prop::array::uniform3(-10.0f32..10.0), r in 0.01f32..5.0,
-            o in prop::array::uniform3(-20.0f32..20.0), d in prop::array::uniform3(-1.0f32..1.0),
+            c in prop::array::uniform3(-10.0 as Real..10.0), r in 0.01 as Real..5.0,
+            o in prop::array::uniform3(-20.0 as Real..20.0), d in prop::array::uniform3(-1.0 as Real..1.0),
         ) {
             let s = Sphere::new(c.into(), r);
             let d = Vec3::from(d);
@@ -235,7 +244,7 @@ mod tests {
             if let Some(h) = s.intersect_precise(&ray, Real::INFINITY) {
                 prop_assert!(h.t.is_finite() && h.t > 0.0);
                 let dist = (ray.at(h.t) - s.center).length();
-                prop_assert!((dist - r).abs() <= 1e-4 * (40.0 + r), "dist {} r {}", dist, r);
+                prop_assert!((dist - r).abs() <= 1e3 * Real::EPSILON * (40.0 + r), "dist {} r {}", dist, r);
             }
         }
     }

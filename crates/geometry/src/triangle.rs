@@ -575,7 +575,7 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    fn tri(a: [f32; 3], b: [f32; 3], c: [f32; 3]) -> Triangle {
+    fn tri(a: [Real; 3], b: [Real; 3], c: [Real; 3]) -> Triangle {
         Triangle::new(a.into(), b.into(), c.into())
     }
 
@@ -585,7 +585,8 @@ mod tests {
         let r = Ray::new(Vec3::new(0.25, 0.25, 1.0), Vec3::new(0.0, 0.0, -1.0));
         let h = t.intersect_watertight(&r, Real::INFINITY).unwrap();
         assert_eq!(h.t, 1.0);
-        assert!((h.u - 0.25).abs() < 1e-6 && (h.v - 0.25).abs() < 1e-6);
+        let tol = 8.0 * Real::EPSILON;
+        assert!((h.u - 0.25).abs() <= tol && (h.v - 0.25).abs() <= tol);
         // Both sides: the back face is hit too.
         let r = Ray::new(Vec3::new(0.25, 0.25, -1.0), Vec3::new(0.0, 0.0, 1.0));
         assert_eq!(t.intersect_watertight(&r, Real::INFINITY).unwrap().t, 1.0);
@@ -630,15 +631,15 @@ mod tests {
 
     /// A fan of triangles around a shared vertex; rays aimed at the vertex, along the shared
     /// edges and at random points must hit exactly one triangle of the fan.
-    fn fan(center: Vec3, n: usize, radius: f32, z_wobble: f32) -> Vec<Triangle> {
+    fn fan(center: Vec3, n: usize, radius: Real, z_wobble: Real) -> Vec<Triangle> {
         let rim: Vec<Vec3> = (0..n)
             .map(|i| {
-                let a = i as f32 / n as f32 * std::f32::consts::TAU;
+                let a = i as Real / n as Real * std::f64::consts::TAU as Real;
                 center
                     + Vec3::new(
                         a.cos() * radius,
                         a.sin() * radius,
-                        (i as f32 * 1.7).sin() * z_wobble,
+                        (i as Real * 1.7).sin() * z_wobble,
                     )
             })
             .collect();
@@ -662,7 +663,7 @@ mod tests {
             rng ^= rng << 13;
             rng ^= rng >> 7;
             rng ^= rng << 17;
-            (rng >> 40) as f32 / (1u64 << 24) as f32
+            (rng >> 40) as Real / (1u64 << 24) as Real
         };
         let mut checked = 0;
         for _ in 0..2000 {
@@ -681,8 +682,8 @@ mod tests {
         assert_eq!(checked, 4000);
     }
 
-    fn grid_or_free() -> impl Strategy<Value = f32> {
-        prop_oneof![(-4i32..=4).prop_map(|i| i as f32 * 0.5), -2.0f32..2.0]
+    fn grid_or_free() -> impl Strategy<Value = Real> {
+        prop_oneof![(-4i32..=4).prop_map(|i| i as Real * 0.5), -2.0 as Real..2.0]
     }
 
     proptest! {
@@ -693,8 +694,8 @@ mod tests {
         fn packet_test_equals_the_single_ray_test(
             v in prop::array::uniform3(prop::array::uniform3(grid_or_free())),
             o in prop::array::uniform4(prop::array::uniform3(grid_or_free())),
-            targets in prop::array::uniform4((0.0f32..1.0, 0.0f32..1.0)),
-            t_max in prop_oneof![Just(Real::INFINITY), 0.5f32..10.0],
+            targets in prop::array::uniform4((0.0 as Real..1.0, 0.0 as Real..1.0)),
+            t_max in prop_oneof![Just(Real::INFINITY), 0.5 as Real..10.0],
             mask in 0u32..16,
         ) {
             let t = Triangle::new(v[0].into(), v[1].into(), v[2].into());
@@ -706,7 +707,7 @@ mod tests {
                 let d = p - origin;
                 Ray::new(origin, if d.length() > 1e-3 { d } else { Vec3::Z })
             });
-            let packet = crate::single::RayPacket::new(&rays, mask);
+            let packet = RayPacket::new(&rays, mask);
             let Some(sheared) = packet.sheared else {
                 // Rays that permute differently are never tested together.
                 prop_assume!(false);
@@ -734,7 +735,7 @@ mod tests {
         }
 
         #[test]
-        fn watertight_two_triangles_of_a_quad(x in 0.001f32..0.999, o in prop::array::uniform3(-3.0f32..3.0)) {
+        fn watertight_two_triangles_of_a_quad(x in 0.001 as Real..0.999, o in prop::array::uniform3(-3.0 as Real..3.0)) {
             // Two triangles sharing the diagonal of a unit quad in z=0; every ray through a point
             // on the diagonal hits exactly one of them.
             let a = tri([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]);
@@ -747,9 +748,9 @@ mod tests {
 
         #[test]
         fn hit_point_lies_on_the_triangle(
-            v in prop::array::uniform3(prop::array::uniform3(-10.0f32..10.0)),
-            o in prop::array::uniform3(-20.0f32..20.0),
-            d in prop::array::uniform3(-1.0f32..1.0),
+            v in prop::array::uniform3(prop::array::uniform3(-10.0 as Real..10.0)),
+            o in prop::array::uniform3(-20.0 as Real..20.0),
+            d in prop::array::uniform3(-1.0 as Real..1.0),
         ) {
             let t = Triangle::new(v[0].into(), v[1].into(), v[2].into());
             let d = Vec3::from(d);
@@ -757,20 +758,20 @@ mod tests {
             let r = Ray::new(o.into(), d);
             if let Some(h) = t.intersect_watertight(&r, Real::INFINITY) {
                 prop_assert!(h.t.is_finite() && h.t > 0.0);
-                prop_assert!(h.u >= 0.0 && h.v >= 0.0 && h.u + h.v <= 1.0 + 1e-5);
+                prop_assert!(h.u >= 0.0 && h.v >= 0.0 && h.u + h.v <= 1.0 + 100.0 * Real::EPSILON);
                 let p = t.v[0] * (1.0 - h.u - h.v) + t.v[1] * h.u + t.v[2] * h.v;
                 let q = r.at(h.t);
                 let scale = 1.0 + Vec3::from(o).abs().max_element() + 10.0;
-                prop_assert!((p - q).length() <= 1e-3 * scale, "{} vs {}", p, q);
+                prop_assert!((p - q).length() <= 1e4 * Real::EPSILON * scale, "{} vs {}", p, q);
             }
         }
 
         #[test]
         fn clipped_bounds_cover_the_clipped_triangle(
-            v in prop::array::uniform3(prop::array::uniform3(-10.0f32..10.0)),
-            lo in prop::array::uniform3(-8.0f32..4.0),
-            size in prop::array::uniform3(0.0f32..6.0),
-            s in 0.0f32..1.0, r in 0.0f32..1.0,
+            v in prop::array::uniform3(prop::array::uniform3(-10.0 as Real..10.0)),
+            lo in prop::array::uniform3(-8.0 as Real..4.0),
+            size in prop::array::uniform3(0.0 as Real..6.0),
+            s in 0.0 as Real..1.0, r in 0.0 as Real..1.0,
         ) {
             let t = Triangle::new(v[0].into(), v[1].into(), v[2].into());
             let lo = Vec3::from(lo);
@@ -791,11 +792,11 @@ mod tests {
         /// plane is the whole clip), are no larger than `clip_to`'s of the half beyond rounding.
         #[test]
         fn split_bounds_cover_both_halves(
-            v in prop::array::uniform3(prop::array::uniform3(-10.0f32..10.0)),
-            lo in prop::array::uniform3(-8.0f32..4.0),
-            size in prop::array::uniform3(0.0f32..6.0),
-            k in 0usize..3, at in 0.0f32..1.0,
-            points in prop::collection::vec((0.0f32..1.0, 0.0f32..1.0), 16),
+            v in prop::array::uniform3(prop::array::uniform3(-10.0 as Real..10.0)),
+            lo in prop::array::uniform3(-8.0 as Real..4.0),
+            size in prop::array::uniform3(0.0 as Real..6.0),
+            k in 0usize..3, at in 0.0 as Real..1.0,
+            points in prop::collection::vec((0.0 as Real..1.0, 0.0 as Real..1.0), 16),
             whole_cell in any::<bool>(),
         ) {
             let t = Triangle::new(v[0].into(), v[1].into(), v[2].into());
@@ -820,7 +821,7 @@ mod tests {
                 }
                 let alone = t.clip_to(&half_cell);
                 if whole_cell && !half.is_empty() && !alone.is_empty() {
-                    let slack = (cell.max.abs().max(cell.min.abs()) + Vec3::ONE) * 1e-5;
+                    let slack = (cell.max.abs().max(cell.min.abs()) + Vec3::ONE) * (100.0 * Real::EPSILON);
                     prop_assert!(alone.min.cmple(half.min + slack).all() && half.max.cmple(alone.max + slack).all(),
                         "{:?} beyond {:?}", half, alone);
                 }
@@ -833,8 +834,12 @@ mod tests {
         let t = tri([0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]);
         let cell = Aabb::new(Vec3::new(1.0, -1.0, -1.0), Vec3::new(3.0, 3.0, 1.0));
         let c = t.clip_to(&cell);
-        assert!((c.min.x - 1.0).abs() < 1e-6 && (c.max.x - 2.0).abs() < 1e-6);
-        assert!(c.min.y <= 0.0 && (c.max.y - 1.0).abs() < 1e-5, "{c:?}");
+        let tol = 8.0 * Real::EPSILON;
+        assert!((c.min.x - 1.0).abs() <= tol && (c.max.x - 2.0).abs() <= 2.0 * tol);
+        assert!(
+            c.min.y <= 0.0 && (c.max.y - 1.0).abs() <= 10.0 * tol,
+            "{c:?}"
+        );
         // A cell the triangle's box overlaps but the triangle misses.
         let cell = Aabb::new(Vec3::new(1.5, 1.5, -1.0), Vec3::new(3.0, 3.0, 1.0));
         assert!(t.clip_to(&cell).is_empty());
