@@ -12,18 +12,23 @@ pub(crate) use super::{Lanes, Real, RealBits, Vec3};
 
 mod aabb;
 mod hit;
+mod hit_packet;
 mod offset;
+mod offset_packet;
 mod ray;
+mod ray_packet;
 mod sphere;
+mod sphere_packet;
 mod triangle;
+mod triangle_packet;
 
 pub use aabb::Aabb;
-pub use hit::{Hit, PacketHits, PrimHit, Primitive};
-pub use offset::{
-    normalize_or_lanes, normalize_or_zero_lanes, offset_ray_origin, offset_ray_origin_lanes,
-    HIT_POINT_REL_ERROR,
-};
-pub use ray::{lane_vec3s, vec3_lanes, Ray, RayPacket, ShearedLanes};
+pub use hit::{Hit, PrimHit, Primitive};
+pub use hit_packet::PacketHits;
+pub use offset::{offset_ray_origin, HIT_POINT_REL_ERROR};
+pub use offset_packet::{normalize_or_lanes, normalize_or_zero_lanes, offset_ray_origin_lanes};
+pub use ray::Ray;
+pub use ray_packet::{lane_vec3s, vec3_lanes, RayPacket, ShearedLanes};
 pub use sphere::Sphere;
 pub use triangle::{clip_polygon_bounds, Triangle};
 
