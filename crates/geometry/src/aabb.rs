@@ -1,3 +1,7 @@
+//! Axis-aligned boxes, [`Aabb`]: union, intersection, splits at a plane, surface area (the
+//! SAH's measure) and the slab test that clips a ray to a box, with its rules for zero
+//! directions and NaN.
+
 use super::{Ray, Real, Vec3};
 
 /// An axis-aligned box, closed on all sides. The empty box has `min > max`.

@@ -1,3 +1,7 @@
+//! What a ray/primitive test reports and what the acceleration structures need of a primitive:
+//! [`PrimHit`] (distance and surface parameters), [`Hit`] (plus the primitive's index, in the
+//! `(t, prim)` order that makes the nearest hit unique) and the [`Primitive`] trait.
+
 use super::{Aabb, Ray, Real};
 
 /// A ray/primitive intersection as a primitive reports it: distance and surface parameters.

@@ -1,3 +1,7 @@
+//! Origins of secondary rays: [`offset_ray_origin`] moves a hit point off its surface past its
+//! error bound ([`HIT_POINT_REL_ERROR`]), so a shadow or reflection ray does not hit the surface
+//! it leaves, at any scale and with no epsilon tuned per scene.
+
 use super::{Real, RealBits, Vec3};
 
 /// Relative error of a hit point computed from a primitive's own coordinates (a barycentric
@@ -20,11 +24,11 @@ pub const HIT_POINT_REL_ERROR: Real = 8.0 * Real::EPSILON;
 /// 2. each coordinate then moves a further 8 ulps along `n` by integer arithmetic on its
 ///    bits, after Wächter and Binder, "A Fast and Robust Method for Avoiding
 ///    Self-Intersection", Ray Tracing Gems, ch. 6 (2019), covering the rounding of step 1 and
-///    of the ray's own arithmetic. The chapter's 256 ulps stood in for the error bound that
-///    step 1 now supplies; kept, they cost f32 its contact shadows as soon as a scene lies
-///    away from the origin (0.016 units at 1e3, 1 unit at 1e5). The chapter's absolute step near the origin (2^-16 within
-///    1/32 of it) is left out: step 1 sizes that case from the primitive, so scenes a million
-///    times smaller than 1 keep their shadows.
+///    of the ray's own arithmetic. The chapter's 256 ulps stand in for the error bound that
+///    step 1 supplies; with them f32 would lose its contact shadows as soon as a scene lies
+///    away from the origin (0.016 units at 1e3, 1 unit at 1e5). The chapter's absolute step
+///    near the origin (2^-16 within 1/32 of it) is left out: step 1 sizes that case from the
+///    primitive, so scenes a million times smaller than 1 keep their shadows.
 ///
 /// # Numerical robustness
 /// Needs no epsilon tuned per scene; valid for `n` of any length (only its direction is used).

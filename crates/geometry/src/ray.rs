@@ -1,3 +1,6 @@
+//! The ray, [`Ray`]: origin and direction with the per-ray constants (inverse direction, the
+//! watertight test's axis permutation and shear) that every intersection test shares.
+
 use super::{Real, Vec3};
 
 /// A ray `origin + t * dir`, with the per-ray constants that the intersection tests share.

@@ -1,3 +1,6 @@
+//! The analytic sphere, [`Sphere`]: the precise ray/sphere test of Ray Tracing Gems, ch. 7, and
+//! its bounds as a [`Primitive`].
+
 use super::{Aabb, PrimHit, Primitive, Ray, Real, Vec3};
 
 /// An analytic sphere (16 bytes in f32).

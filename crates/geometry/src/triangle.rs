@@ -1,3 +1,7 @@
+//! The triangle, [`Triangle`]: the watertight ray/triangle test of Woop, Benthin and Wald (with
+//! its f64 fallbacks for edge functions and distance), its bounds clipped to a cell and split at
+//! a plane for the builds ("perfect splits"), and the polygon clipping they rest on.
+
 use super::{Aabb, PrimHit, Primitive, Ray, Real, Vec3};
 
 /// A triangle given by its three vertices (36 bytes in f32).
@@ -120,9 +124,9 @@ impl Triangle {
     ///
     /// Why: the watertight test decides hit or miss robustly, but its distance
     /// `(U z0 + V z1 + W z2) / (U + V + W)` is only as good as the edge functions, and those
-    /// cancel on slivers and at grazing angles. There its f32 distance was seen 1e-4 of `t`
+    /// cancel on slivers and at grazing angles. There its f32 distance can fall 1e-4 of `t`
     /// short of the plane, more than the traversal's margin (`REL_TOL` in accel), and a tree,
-    /// which clips the ray to the triangle's cells, then disagreed with brute force. The plane's
+    /// which clips the ray to the triangle's cells, would then disagree with brute force. The plane's
     /// f64 distance is good to far less than that margin: `n . v0` and `n . o` are each within
     /// 2^-53 of their magnitude, which is small beside the f32 tolerance of the ray's
     /// coordinates. (Ray Tracing Gems, ch. 6, makes the same point for the hit point, which
@@ -193,7 +197,7 @@ impl Triangle {
     /// each side's bounds, widened for rounding, are cut to `bounds` and the half.
     ///
     /// Why not clip the triangle to the cell first, as [`Triangle::clip_to`] does: that
-    /// Sutherland-Hodgman pass over up to six planes was a quarter of the kd build's
+    /// Sutherland-Hodgman pass over up to six planes costs a quarter of the kd build's
     /// instructions. Cutting at the one plane and keeping the parent's bounds gives each half
     /// the intersection, over the planes it was split at, of the bounds of the triangle's part
     /// beyond each; that is looser than the clipped part's bounds only where the triangle
