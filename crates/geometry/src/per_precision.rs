@@ -1,9 +1,9 @@
 //! One precision's geometry, compiled twice: once in [`crate::single`] and once in
 //! [`crate::double`], over the aliases ([`Real`], [`Vec3`], [`Lanes`], [`RealBits`]) that the
 //! including module declares. This module owns the list of shared modules, the public names
-//! they export and the conversions between this precision's vectors and glam's; it and its
-//! modules name no concrete precision but the f64 of those conversions and of the exact
-//! fallbacks.
+//! they export and the conversions between this precision's vectors and glam's. Below it, code
+//! names a concrete type only where it must: f64 (and [`crate::lanes::F64x4`]) for the
+//! triangle test's exact fallbacks, glam's vectors in those conversions.
 
 // Widening conversions to f64 and casts to `RealBits` are no-ops in the f64 build.
 #![allow(clippy::useless_conversion, clippy::unnecessary_cast)]
