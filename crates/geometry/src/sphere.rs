@@ -1,5 +1,7 @@
-use super::{Aabb, Lanes, PacketHits, PrimHit, Primitive, Ray, RayPacket, Real, Vec3};
-use crate::lanes::Mask4;
+//! The analytic sphere, [`Sphere`]: the precise ray/sphere test of Ray Tracing Gems, ch. 7, and
+//! its bounds as a [`Primitive`].
+
+use super::{Aabb, PrimHit, Primitive, Ray, Real, Vec3};
 
 /// An analytic sphere (16 bytes in f32).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,50 +62,6 @@ impl Sphere {
     }
 }
 
-impl Sphere {
-    /// [`Sphere::intersect_precise`] for the lanes of `mask` at once: the same operations
-    /// lane by lane, so the same answers: the hits with `0 < t <= t_max`.
-    #[inline(always)]
-    pub fn intersect_packet(&self, p: &RayPacket, t_max: Lanes, mask: Mask4) -> PacketHits {
-        let c3 = self.center.to_array();
-        let f: [Lanes; 3] = std::array::from_fn(|a| p.origin[a] - Lanes::splat(c3[a]));
-        let d = &p.dir;
-        let dot = |x: &[Lanes; 3], y: &[Lanes; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
-        let zero = Lanes::splat(0.0);
-        // `-x` as `-1 * x`, which is exact and keeps the sign of a zero (the root's sign).
-        let b = Lanes::splat(-1.0) * dot(&f, d);
-        let r2 = Lanes::splat(self.radius * self.radius);
-        let c = dot(&f, &f) - r2;
-        // The common miss (origin outside, closest approach not ahead), as the scalar test.
-        let mut open = mask & !(zero.lt(c) & b.le(zero));
-        if open == 0 {
-            return PacketHits::none();
-        }
-        let a = dot(d, d);
-        let s = b / a;
-        let l: [Lanes; 3] = std::array::from_fn(|k| f[k] + d[k] * s);
-        let disc = r2 - dot(&l, &l);
-        open &= disc.ge(zero);
-        if open == 0 {
-            return PacketHits::none();
-        }
-        let q = b + (a * disc).sqrt().copysign(b);
-        let (x, y) = (c / q, q / a);
-        let x_first = x.le(y);
-        let (t0, t1) = (Lanes::select(x_first, x, y), Lanes::select(x_first, y, x));
-        // A tangent ray with b == 0: the single root at the closest approach.
-        let tangent = q.eq(zero);
-        let (t0, t1) = (Lanes::select(tangent, s, t0), Lanes::select(tangent, s, t1));
-        let t = Lanes::select(zero.lt(t0), t0, t1);
-        PacketHits {
-            mask: open & zero.lt(t) & t.le(t_max),
-            t,
-            u: zero,
-            v: zero,
-        }
-    }
-}
-
 impl Primitive for Sphere {
     #[inline]
     fn bounds(&self) -> Aabb {
@@ -132,18 +90,25 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// The spacing of `Real`s just above `x` (positive).
+    fn ulp(x: Real) -> Real {
+        Real::from_bits(x.to_bits() + 1) - x
+    }
+
     #[test]
     fn small_sphere_far_away_is_hit_where_it_is() {
         // Radius 1 at distance 1e5: the textbook discriminant loses all its bits here in f32.
         let s = Sphere::new(Vec3::new(0.0, 0.0, 1.0e5), 1.0);
         let r = Ray::new(Vec3::ZERO, Vec3::Z);
         let h = s.intersect_precise(&r, Real::INFINITY).expect("hit");
-        assert!((h.t - (1.0e5 - 1.0)).abs() <= 0.02, "t = {}", h.t);
+        // Two and a half spacings of the sphere's distance (0.02 in f32).
+        let tol = 2.5 * ulp(1.0e5);
+        assert!((h.t - (1.0e5 - 1.0)).abs() <= tol, "t = {}", h.t);
         // Off-centre by 0.5: the hit is at 1e5 - sqrt(0.75).
         let r = Ray::new(Vec3::new(0.5, 0.0, 0.0), Vec3::Z);
         let h = s.intersect_precise(&r, Real::INFINITY).expect("hit");
         assert!(
-            (h.t - (1.0e5 - 0.75f32.sqrt())).abs() <= 0.02,
+            (h.t - (1.0e5 - Real::sqrt(0.75))).abs() <= tol,
             "t = {}",
             h.t
         );
@@ -153,7 +118,7 @@ mod tests {
         // Not normalised: the same point, half the parameter.
         let r = Ray::new(Vec3::ZERO, Vec3::Z * 2.0);
         let h = s.intersect_precise(&r, Real::INFINITY).unwrap();
-        assert!((h.t * 2.0 - (1.0e5 - 1.0)).abs() <= 0.02);
+        assert!((h.t * 2.0 - (1.0e5 - 1.0)).abs() <= tol);
     }
 
     #[test]
@@ -162,12 +127,14 @@ mod tests {
         let s = Sphere::new(Vec3::new(0.0, 0.0, -1.0e6 - 1.0), 1.0e6);
         let r = Ray::new(Vec3::ZERO, -Vec3::Z);
         let h = s.intersect_precise(&r, Real::INFINITY).expect("hit");
-        // f32 spacing at 1e6 is 0.0625, the bound of any f32 representation of this sphere.
-        assert!((h.t - 1.0).abs() <= 0.07, "t = {}", h.t);
+        // About the spacing of `Real`s at 1e6 (0.0625 in f32), the bound of any representation
+        // of this sphere.
+        let tol = 1.1 * ulp(1.0e6);
+        assert!((h.t - 1.0).abs() <= tol, "t = {}", h.t);
         let r = Ray::new(Vec3::new(100.0, 0.0, 0.0), -Vec3::Z);
         let h = s.intersect_precise(&r, Real::INFINITY).expect("hit");
-        let expect = 1.0 + (1.0e6f64 - (1.0e12f64 - 1.0e4).sqrt()) as f32;
-        assert!((h.t - expect).abs() <= 0.07, "t = {} vs {}", h.t, expect);
+        let expect = 1.0 + (1.0e6f64 - (1.0e12f64 - 1.0e4).sqrt()) as Real;
+        assert!((h.t - expect).abs() <= tol, "t = {} vs {}", h.t, expect);
     }
 
     #[test]
@@ -183,50 +150,11 @@ mod tests {
         assert!(s.intersect_precise(&r, 1.5).is_none());
     }
 
-    fn coordinate() -> impl Strategy<Value = f32> {
-        prop_oneof![(-6i32..=6).prop_map(|i| i as f32 * 0.5), -4.0f32..4.0]
-    }
-
     proptest! {
-        /// The four-lane test answers every lane as the single-ray test does, bit for bit:
-        /// origins inside, on and outside the sphere, tangent and axis-parallel rays.
-        #[test]
-        fn packet_test_equals_the_single_ray_test(
-            c in prop::array::uniform3(coordinate()), r in prop_oneof![Just(1.0f32), 0.01f32..3.0],
-            // Offsets of the origins from the centre: on the unit sphere (r = 1) often.
-            o in prop::array::uniform4(prop::array::uniform3(prop_oneof![Just(0.0f32), Just(1.0), Just(-1.0), coordinate()])),
-            d in prop::array::uniform4(prop::array::uniform3(prop_oneof![Just(0.0f32), Just(1.0), Just(-1.0), -1.0f32..1.0])),
-            t_max in prop_oneof![Just(Real::INFINITY), 0.5f32..10.0],
-            mask in 0u32..16,
-        ) {
-            let s = Sphere::new(c.into(), r);
-            let rays: [Ray; 4] = std::array::from_fn(|l| {
-                let d = Vec3::from(d[l]);
-                let origin = s.center + Vec3::from(o[l]);
-                Ray::new(origin, if d.length() > 1e-3 { d } else { Vec3::X })
-            });
-            let packet = crate::single::RayPacket::new(&rays, mask);
-            let limits = [t_max, t_max * 0.5, t_max, t_max * 2.0];
-            let hits = s.intersect_packet(&packet, Lanes::from_array(limits), mask);
-            let (hit, t) = (hits.mask, hits.t);
-            prop_assert_eq!(hit & !mask, 0);
-            let t = t.to_array();
-            for l in 0..4 {
-                if mask >> l & 1 == 0 {
-                    continue;
-                }
-                let want = s.intersect_precise(&rays[l], limits[l]);
-                prop_assert_eq!(hit >> l & 1 != 0, want.is_some(), "lane {}", l);
-                if let Some(h) = want {
-                    prop_assert_eq!(t[l].to_bits(), h.t.to_bits(), "lane {}", l);
-                }
-            }
-        }
-
         #[test]
         fn hit_point_is_on_the_sphere(
-            c in prop::array::uniform3(-10.0f32..10.0), r in 0.01f32..5.0,
-            o in prop::array::uniform3(-20.0f32..20.0), d in prop::array::uniform3(-1.0f32..1.0),
+            c in prop::array::uniform3(-10.0 as Real..10.0), r in 0.01 as Real..5.0,
+            o in prop::array::uniform3(-20.0 as Real..20.0), d in prop::array::uniform3(-1.0 as Real..1.0),
         ) {
             let s = Sphere::new(c.into(), r);
             let d = Vec3::from(d);
@@ -235,7 +163,7 @@ mod tests {
             if let Some(h) = s.intersect_precise(&ray, Real::INFINITY) {
                 prop_assert!(h.t.is_finite() && h.t > 0.0);
                 let dist = (ray.at(h.t) - s.center).length();
-                prop_assert!((dist - r).abs() <= 1e-4 * (40.0 + r), "dist {} r {}", dist, r);
+                prop_assert!((dist - r).abs() <= 1e3 * Real::EPSILON * (40.0 + r), "dist {} r {}", dist, r);
             }
         }
     }
