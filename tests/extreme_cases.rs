@@ -1,4 +1,4 @@
-//! Issue 6's extremes, each a small scene generated here (`sahara::fixtures::extreme`) whose
+//! Numerics at the extremes, each a small scene generated here (`sahara::fixtures::extreme`) whose
 //! every pixel's expected content is known by construction in f64: shadow acne under grazing
 //! light on large planes and spheres, grazing and axis-parallel rays, rays exactly in kd split
 //! planes, a flat scene seen obliquely, scenes of one primitive, coincident primitives, a closed
