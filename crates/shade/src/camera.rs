@@ -353,14 +353,15 @@ mod tests {
             }
         }
         assert!(Camera::framing(&Aabb::EMPTY, 8, 8).is_ok());
-        // Huge but finite bounds: framed in f64 when representable, an error when not.
+        // Huge but finite bounds: framed when the camera position is representable in this
+        // precision, an error when not.
         let big = Aabb::new(Vec3::splat(-1e30), Vec3::splat(1e30));
         assert!(Camera::framing(&big, 8, 8)
             .unwrap()
             .ray(4, 4)
             .dir
             .is_finite());
-        let huge = Aabb::new(Vec3::splat(-3e38), Vec3::splat(3e38));
+        let huge = Aabb::new(Vec3::splat(-0.9 * Real::MAX), Vec3::splat(0.9 * Real::MAX));
         assert!(matches!(
             Camera::framing(&huge, 8, 8),
             Err(CameraError::Unframable { .. })

@@ -1,3 +1,9 @@
 //! Shading in double precision (over `geometry::double` and `accel::double`).
 
-shade_in_precision!(double);
+use ::accel::double as acc;
+use ::geometry::double as geo;
+
+#[allow(clippy::duplicate_mod)]
+#[path = "per_precision.rs"]
+mod per_precision;
+pub use per_precision::*;

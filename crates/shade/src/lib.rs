@@ -14,7 +14,7 @@
 //! The world, camera, integrator and renderer exist in single precision ([`single`],
 //! re-exported at the crate root) and in double precision ([`double`]), compiled from the
 //! same source files over `geometry`'s and `accel`'s two precisions; radiance, the film,
-//! settings and statistics are f32 and shared. Unit tests run on [`single`].
+//! settings and statistics are f32 and shared. Unit tests of the shared files run in both.
 //!
 //! It must not know files, the command line or image formats: loading is `scene`'s job,
 //! encoding and writing images is `render`'s.
@@ -75,52 +75,6 @@ pub fn light_intensity(color: Option<Color>, light_count: usize) -> Color {
     color.unwrap_or(Color::ONE) * scale
 }
 
-/// Declares one precision's world, camera, integrator and renderer from the shared source
-/// files over `geometry::$p` and `accel::$p`.
-macro_rules! shade_in_precision {
-    ($p:ident) => {
-        use ::accel::$p as acc;
-        use ::geometry::$p as geo;
-
-        // Each precision compiles the same files: the duplication is the point, and casts to
-        // the build's own scalar are no-ops in one of the two.
-        #[allow(
-            clippy::duplicate_mod,
-            clippy::useless_conversion,
-            clippy::unnecessary_cast
-        )]
-        #[path = "camera.rs"]
-        mod camera;
-        #[allow(
-            clippy::duplicate_mod,
-            clippy::useless_conversion,
-            clippy::unnecessary_cast
-        )]
-        #[path = "render.rs"]
-        mod render;
-        #[allow(
-            clippy::duplicate_mod,
-            clippy::useless_conversion,
-            clippy::unnecessary_cast
-        )]
-        #[path = "whitted.rs"]
-        mod whitted;
-        #[allow(
-            clippy::duplicate_mod,
-            clippy::useless_conversion,
-            clippy::unnecessary_cast
-        )]
-        #[path = "world.rs"]
-        mod world;
-
-        pub use camera::{Camera, FRAMING_FOV_Y_DEG};
-        pub use render::render;
-        pub use whitted::Whitted;
-        pub use world::{PointLight, SurfacePoint, World};
-    };
-}
-
-#[cfg(not(test))]
 pub mod double;
 pub mod single;
 

@@ -570,6 +570,7 @@ impl PrimitiveSet for World {
 
 #[cfg(test)]
 mod tests {
+    use super::super::acc::BruteForce;
     use super::*;
     use glam::DVec3;
     use scene::{Mesh, SphereDesc};
@@ -582,7 +583,7 @@ mod tests {
                 DVec3::new(1.0, 1.0, z),
                 DVec3::new(-1.0, 1.0, z),
             ],
-            normals: normals.then(|| vec![Vec3::Z; 4]),
+            normals: normals.then(|| vec![Color::Z; 4]),
             triangles: vec![[0, 1, 2], [0, 2, 3]],
             material,
         }
@@ -592,7 +593,7 @@ mod tests {
         vec![
             Material::default(),
             Material {
-                color: Vec3::X,
+                color: Color::X,
                 ..Material::default()
             },
         ]
@@ -615,7 +616,7 @@ mod tests {
                 .collect();
             let normals = smooth.then(|| {
                 (0..12)
-                    .map(|_| Vec3::new(next() as f32, next() as f32, 1.0 + next() as f32))
+                    .map(|_| Color::new(next() as f32, next() as f32, 1.0 + next() as f32))
                     .collect()
             });
             Mesh {
@@ -642,9 +643,9 @@ mod tests {
         for round in 0..400 {
             let rays: [Ray; LANES] = std::array::from_fn(|_| {
                 let from = Vec3::new(
-                    next() as f32 * 6.0,
-                    next() as f32 * 3.0,
-                    4.0 * next().signum() as f32,
+                    next() as Real * 6.0,
+                    next() as Real * 3.0,
+                    4.0 * next().signum() as Real,
                 );
                 // Toward a point of a primitive: a triangle's inside, or the sphere's centre.
                 let i = ((next() + 1.0) * 0.5 * f64::from(n)) as usize % n as usize;
@@ -848,20 +849,20 @@ mod tests {
         let mut w = World::new(&Scene {
             lights: vec![scene::Light {
                 position: DVec3::X,
-                color: Some(Vec3::new(1.0, 0.0, 0.0)),
+                color: Some(Color::new(1.0, 0.0, 0.0)),
             }],
             ..Scene::default()
         })
         .unwrap();
-        assert_eq!(w.lights()[0].intensity, Vec3::X);
+        assert_eq!(w.lights()[0].intensity, Color::X);
         w.add_light(Vec3::Y, None);
         let s = 1.0 / 2f32.sqrt();
-        assert_eq!(w.lights()[0].intensity, Vec3::new(s, 0.0, 0.0));
+        assert_eq!(w.lights()[0].intensity, Color::new(s, 0.0, 0.0));
         assert_eq!(
             w.lights()[1],
             PointLight {
                 position: Vec3::Y,
-                intensity: Vec3::splat(s)
+                intensity: Color::splat(s)
             }
         );
     }
@@ -869,14 +870,14 @@ mod tests {
     #[test]
     fn light_intensity_follows_the_peers() {
         let w = light_intensity(None, 4);
-        assert_eq!(w, Vec3::splat(0.5));
+        assert_eq!(w, Color::splat(0.5));
         assert_eq!(
-            light_intensity(Some(Vec3::new(1.0, 0.5, 0.0)), 1),
-            Vec3::new(1.0, 0.5, 0.0)
+            light_intensity(Some(Color::new(1.0, 0.5, 0.0)), 1),
+            Color::new(1.0, 0.5, 0.0)
         );
         assert_eq!(
-            light_intensity(Some(Vec3::new(1.0, 0.5, 0.0)), 4),
-            Vec3::new(0.5, 0.25, 0.0)
+            light_intensity(Some(Color::new(1.0, 0.5, 0.0)), 4),
+            Color::new(0.5, 0.25, 0.0)
         );
     }
 
@@ -896,7 +897,7 @@ mod tests {
             ..Scene::default()
         })
         .unwrap();
-        let brute = accel::BruteForce::new(&w);
+        let brute = BruteForce::new(&w);
         let at = |o: Vec3, d: Vec3| {
             let r = Ray::new(o, d);
             let h = brute
@@ -918,8 +919,8 @@ mod tests {
     fn surface_faces_the_ray_and_interpolates_normals() {
         let mut m = quad(0.0, 0, true);
         // Normals tilted toward +x at vertices 1 and 2 (x = +1), toward -x at 0 and 3.
-        let a = Vec3::new(0.5, 0.0, 1.0).normalize();
-        let b = Vec3::new(-0.5, 0.0, 1.0).normalize();
+        let a = Color::new(0.5, 0.0, 1.0).normalize();
+        let b = Color::new(-0.5, 0.0, 1.0).normalize();
         m.normals = Some(vec![b, a, a, b]);
         let w = World::new(&Scene {
             meshes: vec![m],
@@ -928,7 +929,7 @@ mod tests {
         .unwrap();
         // From above: faced normal +z; at x = 0 the blend is straight up.
         let r = Ray::new(Vec3::new(0.0, -0.5, 1.0), -Vec3::Z);
-        let h = accel::BruteForce::new(&w)
+        let h = BruteForce::new(&w)
             .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
             .unwrap();
         let s = w.surface(&r, &h);
@@ -940,11 +941,11 @@ mod tests {
         );
         // At x = 0.5 the blend is 3/4 a + 1/4 b, normalised.
         let r = Ray::new(Vec3::new(0.5, -0.5, 1.0), -Vec3::Z);
-        let h = accel::BruteForce::new(&w)
+        let h = BruteForce::new(&w)
             .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
             .unwrap();
         let s = w.surface(&r, &h);
-        let want = (a * 0.75 + b * 0.25).normalize();
+        let want = vec3_from_f32((a * 0.75 + b * 0.25).normalize());
         assert!(
             (s.shading_normal - want).length() < 1e-5,
             "{:?} vs {want:?}",
@@ -952,7 +953,7 @@ mod tests {
         );
         // From below: both normals flip to -z's side.
         let r = Ray::new(Vec3::new(0.5, -0.5, -1.0), Vec3::Z);
-        let h = accel::BruteForce::new(&w)
+        let h = BruteForce::new(&w)
             .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
             .unwrap();
         let s = w.surface(&r, &h);

@@ -1,0 +1,20 @@
+//! One precision's world, camera, integrator and renderer, compiled twice: once in
+//! [`crate::single`] and once in [`crate::double`], over the `geo` (`geometry::single` or
+//! `geometry::double`) and `acc` (`accel::single` or `accel::double`) that the including module
+//! names. This module owns the list of shared modules and the public names they export; they
+//! name no concrete precision (geometry is `geo::Real`, radiance is f32 in both).
+
+// Casts to the build's own scalar are no-ops in one of the two precisions.
+#![allow(clippy::useless_conversion, clippy::unnecessary_cast)]
+
+use super::{acc, geo};
+
+mod camera;
+mod render;
+mod whitted;
+mod world;
+
+pub use camera::{Camera, FRAMING_FOV_Y_DEG};
+pub use render::render;
+pub use whitted::Whitted;
+pub use world::{PointLight, SurfacePoint, World};
