@@ -19,11 +19,11 @@
 //! 464 pixels of shadow acne on the ground plane at y = 0) and f32 at 1e-6 (3447 pixels: the
 //! absolute 2^-16 step near the origin put shadow rays past the lights).
 
-use sahara::accel::{self, AccelKind};
+use sahara::accel::{AccelKind, AccelParams};
 use sahara::fixtures::scaled::{self, Diff, Placement, HEIGHT, WIDTH};
 use sahara::geometry::Vec3;
 use sahara::scene::Scene;
-use sahara::shade::{self, Control, Settings};
+use sahara::shade::{Control, Precision, Settings, F32, F64};
 
 const KINDS: [AccelKind; 3] = [AccelKind::None, AccelKind::Bsp, AccelKind::Kd];
 
@@ -53,36 +53,12 @@ fn within(d: &Diff, t: &Tolerance) -> bool {
     d.non_finite == 0 && d.differing <= t.differing && d.max_error <= t.max_error
 }
 
-fn render32(scene: &Scene, kind: AccelKind) -> Vec<Vec3> {
-    let world = shade::World::new(scene).unwrap();
-    let camera =
-        shade::Camera::for_scene(scene.camera.as_ref(), &world.bounding_box(), WIDTH, HEIGHT)
-            .unwrap();
-    let accel = accel::Accel::build(kind, &world);
-    shade::render(
-        &world,
-        &accel,
-        &camera,
-        &Settings::default(),
-        Control::default(),
-    )
-    .unwrap()
-    .film
-    .pixels()
-    .to_vec()
-}
-
-fn render64(scene: &Scene, kind: AccelKind) -> Vec<Vec3> {
-    let world = shade::double::World::new(scene).unwrap();
-    let camera = shade::double::Camera::for_scene(
-        scene.camera.as_ref(),
-        &world.bounding_box(),
-        WIDTH,
-        HEIGHT,
-    )
-    .unwrap();
-    let accel = accel::double::Accel::build(kind, &world);
-    shade::double::render(
+/// The image of `scene` in precision `P` with a `kind` accelerator of the default parameters.
+fn render<P: Precision>(scene: &Scene, kind: AccelKind) -> Vec<Vec3> {
+    let world = P::world(scene).unwrap();
+    let camera = P::camera(scene.camera.as_ref(), &world, WIDTH, HEIGHT).unwrap();
+    let accel = P::build_accel(kind, &world, &AccelParams::default());
+    P::render(
         &world,
         &accel,
         &camera,
@@ -101,9 +77,9 @@ fn render_all(name: &str, precision: &str, scene: &Scene) -> Vec<Vec3> {
     let mut first: Option<Vec<Vec3>> = None;
     for kind in KINDS {
         let px = if precision == "f32" {
-            render32(scene, kind)
+            render::<F32>(scene, kind)
         } else {
-            render64(scene, kind)
+            render::<F64>(scene, kind)
         };
         let bad = px.iter().filter(|p| !p.is_finite()).count();
         assert_eq!(
@@ -124,7 +100,7 @@ fn render_all(name: &str, precision: &str, scene: &Scene) -> Vec<Vec3> {
 /// Every placement in `precision` against the f64 reference; prints the table.
 fn measure(precision: &str) -> Vec<(Placement, Diff)> {
     let base = scaled::example();
-    let reference = render64(&base, AccelKind::None);
+    let reference = render::<F64>(&base, AccelKind::None);
     let mut out = Vec::new();
     for p in scaled::placements() {
         let image = render_all(&p.name, precision, &scaled::scene(&p));

@@ -5,9 +5,9 @@
 //! each accelerator: the build time, the render time and their total at 1024x1024 with
 //! reflections to depth 3 and shadows, the median and the min–max spread of `--repeats` runs
 //! (each run builds the accelerator afresh and renders; the runs of the accelerators of a scene
-//! are interleaved so that drift of the shared machine hits them alike). Timed runs take the
-//! uncounted code path (`Settings::count_work` off); the traversal steps and intersection tests
-//! (N_TS, N_IT) come from one separate counted pass over the same pixels.
+//! are interleaved so that drift of the shared machine hits them alike). Timed runs are
+//! `shade::render`; the traversal steps and intersection tests (N_TS, N_IT) come from one
+//! separate counted pass (`shade::count_work`) over the same pixels.
 //!
 //! Rendering goes through the library as the `render` command does: `World::new`,
 //! `Camera::for_scene`, `Accel::build_with` with the default parameters, `shade::render`.
@@ -387,10 +387,6 @@ pub fn measure_with(
         max_depth: config.depth,
         ..Settings::default()
     };
-    let counted = Settings {
-        count_work: true,
-        ..settings
-    };
     let say = |msg: String| {
         if config.verbose {
             eprintln!("{msg}");
@@ -405,8 +401,8 @@ pub fn measure_with(
              accelerators are interleaved. Scenes are generated in memory by `sahara::spd` \
              (generation and parsing are not part of Table 2)."
         ),
-        "Timed runs take the uncounted code path (`count_work: false`); rays, N_TS and N_IT \
-         per ray come from a separate counted pass (`count_work: true`) over the same pixels."
+        "Timed runs are `shade::render`; rays, N_TS and N_IT per ray come from a separate \
+         counted pass (`shade::count_work`) over the same pixels."
             .to_string(),
         "Total: the median over the runs of build + render.".to_string(),
     ];
@@ -532,10 +528,13 @@ pub fn measure_with(
             let accel = run.accel.as_ref().expect("the last run's accelerator");
             let t = Instant::now();
             let (image, stats) = match &run.rows {
-                Some(rows) => rows::trace_rows::<RayCounts>(&world, accel, &camera, &counted, rows),
+                Some(rows) => {
+                    rows::trace_rows::<RayCounts>(&world, accel, &camera, &settings, rows)
+                }
                 None => {
-                    let out = shade::render(&world, accel, &camera, &counted, Control::default())
-                        .map_err(|e| anyhow!("{name} {}: {e}", run.kind))?;
+                    let out =
+                        shade::count_work(&world, accel, &camera, &settings, Control::default())
+                            .map_err(|e| anyhow!("{name} {}: {e}", run.kind))?;
                     (out.film.pixels().to_vec(), out.stats)
                 }
             };

@@ -8,7 +8,10 @@ use shade::{Cancelled, Rendered};
 pub struct Outcome {
     pub rendered: Rendered,
     pub build_seconds: f64,
+    /// The time of [`shade::render`] alone (never of the counting pass).
     pub render_seconds: f64,
+    /// The time of the work-counting pass, when it ran ([`crate::pipeline::Job::count_work`]).
+    pub counting_seconds: Option<f64>,
     pub kind: AccelKind,
     /// `None` for brute force.
     pub tree: Option<TreeStats>,
@@ -33,4 +36,6 @@ pub trait Stages {
     fn building(&self, kind: AccelKind);
     /// The build is done; the render (`tiles` tiles) begins.
     fn rendering(&self);
+    /// The render is done; the work-counting pass (as many tiles again) begins.
+    fn counting(&self);
 }

@@ -15,11 +15,10 @@
 //! targets.
 
 mod atomic;
-mod double;
 mod interrupt;
 mod job;
 mod output;
-mod single;
+mod pipeline;
 mod stats;
 
 use accel::{AccelKind, AccelParams, BspParams, KdParams, TreeStats};
@@ -360,6 +359,11 @@ impl Stages for Progress<'_> {
         interrupt::set_cooperative(true);
         self.bar.reset_elapsed();
     }
+
+    fn counting(&self) {
+        self.bar.set_position(0);
+        self.bar.reset_elapsed();
+    }
 }
 
 fn main() -> ExitCode {
@@ -450,7 +454,6 @@ fn run(args: &Args) -> Result<(), Failure> {
         max_depth: args.depth,
         ambient: args.ambient,
         spp: args.spp,
-        count_work: args.stats.is_some(),
         ..Settings::default()
     };
     let tiles = settings.tile_count(width, height);
@@ -475,13 +478,17 @@ fn run(args: &Args) -> Result<(), Failure> {
         cancel: Some(interrupt::flag()),
     };
     let params = args.accel_params();
+    let job = pipeline::Job {
+        width,
+        height,
+        kind: args.accel,
+        params: &params,
+        settings: &settings,
+        count_work: args.stats.is_some(),
+    };
     let outcome = match args.precision {
-        Precision::F32 => single::run(
-            scene, width, height, args.accel, &params, &settings, &stages, control,
-        ),
-        Precision::F64 => double::run(
-            scene, width, height, args.accel, &params, &settings, &stages, control,
-        ),
+        Precision::F32 => pipeline::run::<shade::F32>(scene, &job, &stages, control),
+        Precision::F64 => pipeline::run::<shade::F64>(scene, &job, &stages, control),
     };
     bar.finish_and_clear();
     spinner.finish_and_clear();
@@ -489,6 +496,7 @@ fn run(args: &Args) -> Result<(), Failure> {
         rendered,
         build_seconds: build_s,
         render_seconds: render_s,
+        counting_seconds,
         kind,
         tree,
         memory: mem,
@@ -531,7 +539,12 @@ fn run(args: &Args) -> Result<(), Failure> {
                 extra: tree_figures(tree.as_ref()),
             },
             precision: precision_name(args.precision).to_string(),
-            render: RenderSection::new(render_s, width, height, args.spp, &rendered.stats),
+            render: RenderSection::new(
+                (render_s, counting_seconds.unwrap_or(0.0)),
+                (width, height),
+                args.spp,
+                &rendered.stats,
+            ),
             memory: mem.clone(),
         };
         let f = (|| -> anyhow::Result<AtomicFile> {
@@ -597,14 +610,16 @@ fn run(args: &Args) -> Result<(), Failure> {
             s.rays.total(),
             s.rays.total() as f64 / render_s.max(1e-9) / 1e6
         );
-        if settings.count_work {
+        if let Some(counting_s) = counting_seconds {
             let rays = s.rays.total().max(1) as f64;
             eprintln!(
-                "work {} traversal steps, {} intersection tests ({:.2} N_TS, {:.2} N_IT per ray)",
+                "work {} traversal steps, {} intersection tests ({:.2} N_TS, {:.2} N_IT per ray; \
+                 counted in a separate pass of {:.3} s)",
                 s.work.traversal_steps,
                 s.work.intersection_tests,
                 s.work.traversal_steps as f64 / rays,
-                s.work.intersection_tests as f64 / rays
+                s.work.intersection_tests as f64 / rays,
+                counting_s
             );
         }
         eprintln!("wrote {}", args.output.display());

@@ -2,8 +2,8 @@
 //!
 //! Shape: `{"scene": {"triangles", "spheres", "lights"}, "accel": {"kind", "build_seconds", ...},
 //! "precision": "f32" | "f64",
-//! "render": {"seconds", "width", "height", "spp", "rays": {"primary", "shadow", "reflection"},
-//! "hits": {...}, "traversal_steps", "intersection_tests"}, "memory": {"primitive_bytes",
+//! "render": {"seconds", "counting_seconds", "width", "height", "spp", "rays": {"primary",
+//! "shadow", "reflection"}, "hits": {...}, "traversal_steps", "intersection_tests"}, "memory": {"primitive_bytes",
 //! "shading_bytes", "accel_bytes", "bytes_per_primitive"}}`. The accel section takes any
 //! further keys (tree structure figures) through [`AccelSection::extra`].
 
@@ -70,7 +70,11 @@ pub struct AccelSection {
 
 #[derive(Debug, Serialize)]
 pub struct RenderSection {
+    /// The time of the render users run (`shade::render`), the counting pass excluded.
     pub seconds: f64,
+    /// The time of the separate work-counting pass (`shade::count_work`) that gave `rays`,
+    /// `hits`, `traversal_steps` and `intersection_tests`.
+    pub counting_seconds: f64,
     pub width: u32,
     pub height: u32,
     /// Primary rays per pixel (`--spp`).
@@ -99,9 +103,16 @@ impl From<ByKind> for Kinds {
 }
 
 impl RenderSection {
-    pub fn new(seconds: f64, width: u32, height: u32, spp: u32, s: &RenderStats) -> RenderSection {
+    /// The section of a render of `seconds` counted in a pass of `counting_seconds`.
+    pub fn new(
+        (seconds, counting_seconds): (f64, f64),
+        (width, height): (u32, u32),
+        spp: u32,
+        s: &RenderStats,
+    ) -> RenderSection {
         RenderSection {
             seconds,
+            counting_seconds,
             width,
             height,
             spp,
@@ -133,7 +144,7 @@ mod tests {
                 extra,
             },
             precision: "f64".into(),
-            render: RenderSection::new(1.5, 4, 2, 9, &RenderStats::default()),
+            render: RenderSection::new((1.5, 2.5), (4, 2), 9, &RenderStats::default()),
             memory: MemorySection::new(2 * 36 + 3 * 16, 10, 30, 32.0),
         };
         let v = serde_json::to_value(&f).unwrap();
@@ -148,6 +159,7 @@ mod tests {
         assert_eq!(v["render"]["intersection_tests"], 0);
         assert_eq!(v.as_object().unwrap().len(), 5);
         assert_eq!(v["render"]["spp"], 9);
-        assert_eq!(v["render"].as_object().unwrap().len(), 8);
+        assert_eq!(v["render"]["counting_seconds"], 2.5);
+        assert_eq!(v["render"].as_object().unwrap().len(), 9);
     }
 }

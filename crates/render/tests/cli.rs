@@ -135,6 +135,7 @@ fn renders_png_of_the_right_size_and_writes_stats() {
             "render",
             &[
                 "seconds",
+                "counting_seconds",
                 "width",
                 "height",
                 "rays",
@@ -170,6 +171,18 @@ fn renders_png_of_the_right_size_and_writes_stats() {
         v["render"]["intersection_tests"].as_u64().unwrap() > 0,
         "work counted with --stats"
     );
+    // The counting pass is timed apart, and the image is the one rendered without --stats.
+    assert!(v["render"]["counting_seconds"].as_f64().unwrap() >= 0.0);
+    let plain = d.join("plain.png");
+    let o = render(&[
+        os(&example()),
+        os("-o"),
+        os(&plain),
+        os("--width"),
+        os("80"),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&plain).unwrap(), std::fs::read(&out).unwrap());
 }
 
 #[test]

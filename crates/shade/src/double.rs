@@ -1,5 +1,7 @@
 //! Shading in double precision (over `geometry::double` and `accel::double`).
 
+// The `crate::Precision` marker this precision implements.
+use crate::F64 as Marker;
 use ::accel::double as acc;
 use ::geometry::double as geo;
 

@@ -24,9 +24,6 @@ pub struct Settings {
     /// Primary rays per pixel (antialiasing), on the stratified pattern of
     /// [`sample_offsets`]; their radiance is averaged. 1: one ray through the pixel centre.
     pub spp: u32,
-    /// Count the accelerator's traversal steps and intersection tests
-    /// ([`RenderStats::work`]); off, the uncounted code path runs.
-    pub count_work: bool,
 }
 
 impl Default for Settings {
@@ -36,7 +33,6 @@ impl Default for Settings {
             ambient: 0.0,
             tile_size: DEFAULT_TILE_SIZE,
             spp: 1,
-            count_work: false,
         }
     }
 }

@@ -48,6 +48,7 @@
 
 mod errors;
 mod film;
+mod precision;
 mod stats;
 
 pub use errors::{CameraError, WorldError};
@@ -55,6 +56,7 @@ pub use film::{
     sample_offsets, Cancelled, Control, Film, Rendered, Settings, DEFAULT_MAX_DEPTH,
     DEFAULT_TILE_SIZE, MAX_SPP, MAX_TILE_SIZE,
 };
+pub use precision::{Precision, WorldFigures, F32, F64};
 pub use stats::{ByKind, RenderStats, Tally, WorkCounter};
 
 /// Linear RGB radiance: f32 in both precisions (colours need no more).
@@ -78,7 +80,9 @@ pub fn light_intensity(color: Option<Color>, light_count: usize) -> Color {
 pub mod double;
 pub mod single;
 
-pub use single::{render, Camera, PointLight, SurfacePoint, Whitted, World, FRAMING_FOV_Y_DEG};
+pub use single::{
+    count_work, render, Camera, PointLight, SurfacePoint, Whitted, World, FRAMING_FOV_Y_DEG,
+};
 
 #[cfg(test)]
 mod tests;

@@ -7,14 +7,15 @@
 // Casts to the build's own scalar are no-ops in one of the two precisions.
 #![allow(clippy::useless_conversion, clippy::unnecessary_cast)]
 
-use super::{acc, geo};
+use super::{acc, geo, Marker};
 
 mod camera;
+mod precision_impl;
 mod render;
 mod whitted;
 mod world;
 
 pub use camera::{Camera, FRAMING_FOV_Y_DEG};
-pub use render::render;
+pub use render::{count_work, render};
 pub use whitted::Whitted;
 pub use world::{PointLight, SurfacePoint, World};

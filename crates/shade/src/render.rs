@@ -11,14 +11,14 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 /// Renders the image of `camera` (its width and height) with the Whitted integrator, in
-/// parallel over square tiles on the current rayon pool.
+/// parallel over square tiles on the current rayon pool: the render users run and time.
 ///
 /// Each tile is traced into a stack buffer and copied into the film; no heap allocation happens
-/// per ray. Without work counting, 2x2 blocks of pixels are traced as ray packets
-/// ([`Whitted::pixels_2x2`]) where the packet lanes are SIMD registers (x86-64); counting
-/// traces ray by ray (N_TS and N_IT are per-ray figures), and so do targets without SSE.
-/// Both make the same image and the same ray and hit counts. Per-tile [`RenderStats`] are
-/// summed at the end. `accel` must have been built over `world`.
+/// per ray. 2x2 blocks of pixels are traced as ray packets ([`Whitted::pixels_2x2`]) where the
+/// packet lanes are SIMD registers (x86-64), ray by ray on targets without SSE; both make the
+/// same image and the same ray and hit counts. Per-tile [`RenderStats`] are summed at the end;
+/// their [`RenderStats::work`] is zero (see [`count_work`]). `accel` must have been built over
+/// `world`.
 pub fn render(
     world: &World,
     accel: &Accel,
@@ -26,11 +26,24 @@ pub fn render(
     settings: &Settings,
     control: Control<'_>,
 ) -> Result<Rendered, Cancelled> {
-    if settings.count_work {
-        render_with::<RayCounts>(world, accel, camera, settings, control)
-    } else {
-        render_with::<NoCount>(world, accel, camera, settings, control)
-    }
+    render_with::<NoCount>(world, accel, camera, settings, control)
+}
+
+/// The work-counting pass: [`render`]'s image, rays and hits, plus the accelerator's traversal
+/// steps and intersection tests in [`RenderStats::work`].
+///
+/// It traces ray by ray with a [`RayCounts`] counter and without the last-occluder cache
+/// (N_TS and N_IT are per-ray figures of the accelerator, and must not depend on which pixels
+/// a thread traced before), so it is slower than [`render`]: time [`render`], and run this
+/// separately for the figures.
+pub fn count_work(
+    world: &World,
+    accel: &Accel,
+    camera: &Camera,
+    settings: &Settings,
+    control: Control<'_>,
+) -> Result<Rendered, Cancelled> {
+    render_with::<RayCounts>(world, accel, camera, settings, control)
 }
 
 fn render_with<C: WorkCounter + Send>(

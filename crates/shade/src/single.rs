@@ -1,6 +1,8 @@
 //! Shading in single precision (over `geometry::single` and `accel::single`): the default,
 //! re-exported at the crate root.
 
+// The `crate::Precision` marker this precision implements.
+use crate::F32 as Marker;
 use ::accel::single as acc;
 use ::geometry::single as geo;
 

@@ -31,7 +31,8 @@ impl AddAssign for ByKind {
 /// Totals of a render (or of one tile of it).
 ///
 /// A shadow ray's "hit" means it was occluded. `work` holds the accelerator's traversal steps
-/// and intersection tests when [`crate::Settings::count_work`] is set, and zeros otherwise.
+/// and intersection tests after the counting pass ([`crate::count_work`]), and zeros after
+/// [`crate::render`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct RenderStats {
     pub rays: ByKind,

@@ -400,7 +400,6 @@ fn render_matches_per_pixel_tracing_and_counts_every_tile() {
     .unwrap();
     let settings = Settings {
         tile_size: 4,
-        count_work: true,
         ..Settings::default()
     };
     let calls = AtomicUsize::new(0);
@@ -409,7 +408,7 @@ fn render_matches_per_pixel_tracing_and_counts_every_tile() {
         calls.fetch_add(1, Ordering::Relaxed);
         max_seen.fetch_max(n, Ordering::Relaxed);
     };
-    let out = render(
+    let out = count_work(
         &world,
         &accel,
         &camera,
@@ -444,9 +443,8 @@ fn render_matches_per_pixel_tracing_and_counts_every_tile() {
     // Brute force: one intersection test per primitive per ray, at least.
     assert!(out.stats.work.intersection_tests >= 4 * out.stats.rays.primary);
 
-    // The uncounted path renders the same pixels and counts no work.
+    // The render renders the same pixels and counts no work.
     let plain = Settings {
-        count_work: false,
         tile_size: 16,
         ..settings
     };
@@ -456,9 +454,9 @@ fn render_matches_per_pixel_tracing_and_counts_every_tile() {
     assert_eq!(out2.stats.work, RayCounts::default());
 }
 
-/// The uncounted render traces 2x2 blocks as ray packets, the counted one ray by ray: the same
-/// pixels and tallies for every accelerator, with blocks cut by odd tile and image edges, and
-/// with several samples per pixel.
+/// The render traces 2x2 blocks as ray packets, the counting pass ray by ray: the same pixels,
+/// rays and hits for every accelerator, with blocks cut by odd tile and image edges, and with
+/// several samples per pixel; only the counting pass counts work.
 #[test]
 fn packets_render_what_single_rays_render() {
     let mut scene = small_scene();
@@ -478,18 +476,13 @@ fn packets_render_what_single_rays_render() {
     for kind in [AccelKind::None, AccelKind::Bsp, AccelKind::Kd] {
         let accel = Accel::build(kind, &world);
         for (tile_size, spp) in [(5, 1), (16, 1), (7, 4)] {
-            let counted = Settings {
+            let settings = Settings {
                 tile_size,
                 spp,
-                count_work: true,
                 ..Settings::default()
             };
-            let plain = Settings {
-                count_work: false,
-                ..counted
-            };
-            let a = render(&world, &accel, &camera, &counted, Control::default()).unwrap();
-            let b = render(&world, &accel, &camera, &plain, Control::default()).unwrap();
+            let a = count_work(&world, &accel, &camera, &settings, Control::default()).unwrap();
+            let b = render(&world, &accel, &camera, &settings, Control::default()).unwrap();
             let what = format!("{kind:?}, tile {tile_size}, {spp} spp");
             assert_eq!(a.film, b.film, "{what}");
             assert_eq!(a.stats.rays, b.stats.rays, "{what}");
@@ -498,6 +491,8 @@ fn packets_render_what_single_rays_render() {
                 b.stats.rays.reflection > 0 && b.stats.hits.shadow > 0,
                 "{what}"
             );
+            assert_eq!(b.stats.work, RayCounts::default(), "{what}");
+            assert!(a.stats.work.intersection_tests > 0, "{what}");
         }
     }
 }
@@ -585,11 +580,14 @@ fn render_counted(scene: &Scene, kind: AccelKind, w: u32, h: u32) -> Rendered {
     let accel = Accel::build(kind, &world);
     let cam = scene.camera.unwrap();
     let camera = Camera::from_scene(&cam, w, h).unwrap();
-    let settings = Settings {
-        count_work: true,
-        ..Settings::default()
-    };
-    render(&world, &accel, &camera, &settings, Control::default()).unwrap()
+    count_work(
+        &world,
+        &accel,
+        &camera,
+        &Settings::default(),
+        Control::default(),
+    )
+    .unwrap()
 }
 
 #[test]
@@ -715,4 +713,81 @@ fn more_samples_antialias_an_edge_and_count_every_ray() {
         "{} partial pixels",
         partial(&many.film)
     );
+}
+
+/// Builds, renders and counts `scene` through [`Precision`] `P` with a kd-tree.
+fn through_the_trait<P: Precision>(scene: &Scene) -> (Rendered, Rendered, WorldFigures, usize) {
+    let mut world = P::world(scene).unwrap();
+    let camera = P::camera(None, &world, 21, 15).unwrap();
+    P::add_light_at_camera(&mut world, &camera);
+    let accel = P::build_accel(AccelKind::Kd, &world, &accel::AccelParams::default());
+    let settings = Settings::default();
+    let plain = P::render(&world, &accel, &camera, &settings, Control::default()).unwrap();
+    let counted = P::count_work(&world, &accel, &camera, &settings, Control::default()).unwrap();
+    assert!(P::tree_stats(&accel).is_some_and(|t| t.nodes > 0));
+    assert!(P::bytes_per_primitive(&world, P::accel_bytes(&accel)) > 0.0);
+    (
+        plain,
+        counted,
+        P::world_figures(&world),
+        P::accel_bytes(&accel),
+    )
+}
+
+/// The trait's functions are the concrete types' ones: a generic caller renders in each
+/// precision exactly the image and counts of that precision's concrete API, and the counting
+/// pass agrees with the render on image, rays and hits.
+#[test]
+fn the_precision_trait_is_the_concrete_api() {
+    let scene = small_scene();
+    let (plain32, counted32, figures, accel_bytes) = through_the_trait::<F32>(&scene);
+    let (plain64, counted64, figures64, _) = through_the_trait::<F64>(&scene);
+    for (plain, counted) in [(&plain32, &counted32), (&plain64, &counted64)] {
+        assert_eq!(plain.film, counted.film);
+        assert_eq!(
+            (plain.stats.rays, plain.stats.hits),
+            (counted.stats.rays, counted.stats.hits)
+        );
+        assert_eq!(plain.stats.work, RayCounts::default());
+        assert!(counted.stats.work.traversal_steps > 0);
+    }
+    // The same counts; f64 primitives take twice the bytes.
+    let wide = WorldFigures {
+        primitive_bytes: 2 * figures.primitive_bytes,
+        ..figures
+    };
+    assert_eq!(figures64, wide);
+    assert_eq!(
+        (figures.triangles, figures.spheres, figures.lights),
+        (2, 2, 3)
+    );
+
+    let mut world = World::new(&scene).unwrap();
+    let camera = Camera::for_scene(None, &world.bounding_box(), 21, 15).unwrap();
+    world.add_light(camera.origin(), None);
+    let accel = Accel::build(AccelKind::Kd, &world);
+    let out = render(
+        &world,
+        &accel,
+        &camera,
+        &Settings::default(),
+        Control::default(),
+    )
+    .unwrap();
+    assert_eq!(out.film, plain32.film);
+    assert_eq!(accel.memory_bytes(), accel_bytes);
+    let mut world = double::World::new(&scene).unwrap();
+    let camera = double::Camera::for_scene(None, &world.bounding_box(), 21, 15).unwrap();
+    world.add_light(camera.origin(), None);
+    let accel = accel::double::Accel::build(AccelKind::Kd, &world);
+    let out = double::render(
+        &world,
+        &accel,
+        &camera,
+        &Settings::default(),
+        Control::default(),
+    )
+    .unwrap();
+    assert_eq!(out.film, plain64.film);
+    assert_eq!(out.stats, plain64.stats);
 }

@@ -160,7 +160,7 @@ pub struct Record {
     /// `rays.total / sampled_render_s.median`, in millions.
     pub mrays_per_s: f64,
     pub tree: TreeFigures,
-    /// From the separate counted pass (`count_work: true`) over the same pixels.
+    /// From the separate counted pass (`shade::count_work`) over the same pixels.
     pub traversal_steps: u64,
     pub intersection_tests: u64,
     /// Havran's N_TS and N_IT: traversal steps and intersection tests per ray (all kinds).
