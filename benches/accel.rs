@@ -4,7 +4,7 @@
 //! fixed set of rays from outside the scene through it.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use sahara::accel::{Accel, AccelKind, AccelParams, NoCount, PrimitiveSet};
+use sahara::accel::{Accel, AccelKind, AccelParams, NoCount, PrimitiveSet, Query};
 use sahara::fixtures::{random_rays, random_spheres, random_triangles};
 use sahara::geometry::{Ray, Real, Sphere, Triangle};
 use std::hint::black_box;

@@ -12,8 +12,10 @@ use criterion::measurement::WallTime;
 use criterion::{
     criterion_group, criterion_main, BenchmarkGroup, BenchmarkId, Criterion, Throughput,
 };
-use sahara::accel::{Accel, AccelKind, AccelParams, NoCount, PrimitiveSet, ALL_LANES, LANES};
-use sahara::geometry::{Ray, Real};
+use sahara::accel::{
+    Accel, AccelKind, AccelParams, NoCount, PrimitiveSet, Query, ALL_LANES, LANES,
+};
+use sahara::geometry::{Ray, RayPacket, Real};
 use sahara::shade::{Camera, World};
 use sahara::spd;
 use std::hint::black_box;
@@ -102,8 +104,10 @@ fn traversal(c: &mut Criterion) {
                             .chunks_exact(LANES)
                             .map(|c| {
                                 let rays: [Ray; LANES] = std::array::from_fn(|l| c[l]);
+                                let packet = RayPacket::new(&rays, ALL_LANES);
                                 let t_max = [Real::INFINITY; LANES];
-                                let hits = accel.nearest_packet(&s.world, &rays, &t_max, ALL_LANES);
+                                let hits =
+                                    accel.nearest_packet(&s.world, &packet, &t_max, ALL_LANES);
                                 hits.iter().filter(|h| h.is_some()).count()
                             })
                             .sum::<usize>()
@@ -127,9 +131,10 @@ fn traversal(c: &mut Criterion) {
                             .chunks_exact(LANES)
                             .map(|c| {
                                 let rays: [Ray; LANES] = std::array::from_fn(|l| c[l]);
+                                let packet = RayPacket::new(&rays, ALL_LANES);
                                 let found = accel.occluder_packet(
                                     &s.world,
-                                    &rays,
+                                    &packet,
                                     &[1.0; LANES],
                                     ALL_LANES,
                                     &[accel::SKIP_NONE; LANES],

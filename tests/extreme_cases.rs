@@ -10,7 +10,7 @@
 //! light, yet the pixel gets no direct light. With one light, `ks` 0 and no ambient term such a
 //! pixel is exactly black, and a lit one positive.
 
-use sahara::accel::{Accel, AccelKind};
+use sahara::accel::{Accel, AccelKind, Query};
 use sahara::fixtures::extreme::{self, Case, Check, Expect};
 use sahara::geometry::{Ray, Vec3};
 use sahara::shade::{render, Control, Settings, World};

@@ -2,7 +2,7 @@
 //! primitives build bounded trees, and no NaN or Inf reaches a pixel.
 
 use glam::Vec3;
-use sahara::accel::{Accel, AccelKind};
+use sahara::accel::{Accel, AccelKind, Query};
 use sahara::fixtures::extreme::uv_sphere;
 use sahara::scene::{Light, Material, Mesh, Scene};
 use sahara::shade::{render, Camera, Control, Settings, World};

@@ -1,5 +1,8 @@
-use super::geo::{Hit, Ray, Real};
-use super::{Counter, PrimitiveSet};
+//! Brute force: every query tests every primitive, in index order. The oracle the trees are
+//! tested against, and the accelerator of scenes too small for a tree.
+
+use super::geo::{Hit, Ray, RayPacket, Real};
+use super::{Counter, LaneMask, NoCount, PrimitiveSet, Query, LANES};
 
 /// No acceleration: every query tests every primitive, in index order.
 ///
@@ -15,9 +18,12 @@ impl BruteForce {
             len: prims.len() as u32,
         }
     }
+}
 
+/// A packet is answered lane by lane with the single-ray test.
+impl Query for BruteForce {
     /// The nearest hit with `0 < t <= t_max`; on equal `t` the lowest index (the first tested).
-    pub fn nearest<S: PrimitiveSet + ?Sized, C: Counter>(
+    fn nearest_counted<S: PrimitiveSet + ?Sized, C: Counter>(
         &self,
         prims: &S,
         ray: &Ray,
@@ -39,20 +45,8 @@ impl BruteForce {
         best
     }
 
-    /// Whether any primitive is hit with `0 < t <= t_max`.
-    pub fn occluded<S: PrimitiveSet + ?Sized, C: Counter>(
-        &self,
-        prims: &S,
-        ray: &Ray,
-        t_max: Real,
-        c: &mut C,
-    ) -> bool {
-        self.occluder(prims, ray, t_max, crate::SKIP_NONE, c)
-            .is_some()
-    }
-
     /// The lowest-index primitive other than `skip` hit with `0 < t <= t_max`, if any.
-    pub fn occluder<S: PrimitiveSet + ?Sized, C: Counter>(
+    fn occluder_counted<S: PrimitiveSet + ?Sized, C: Counter>(
         &self,
         prims: &S,
         ray: &Ray,
@@ -65,6 +59,37 @@ impl BruteForce {
                 c.intersection_test();
                 prims.intersect(i, ray, t_max).is_some()
             }
+        })
+    }
+
+    fn nearest_packet<S: PrimitiveSet + ?Sized>(
+        &self,
+        prims: &S,
+        packet: &RayPacket,
+        t_max: &[Real; LANES],
+        active: LaneMask,
+    ) -> [Option<Hit>; LANES] {
+        std::array::from_fn(|l| {
+            (active >> l & 1 != 0)
+                .then(|| self.nearest_counted(prims, &packet.ray(l), t_max[l], &mut NoCount))
+                .flatten()
+        })
+    }
+
+    fn occluder_packet<S: PrimitiveSet + ?Sized>(
+        &self,
+        prims: &S,
+        packet: &RayPacket,
+        t_max: &[Real; LANES],
+        active: LaneMask,
+        skip: &[u32; LANES],
+    ) -> [Option<u32>; LANES] {
+        std::array::from_fn(|l| {
+            (active >> l & 1 != 0)
+                .then(|| {
+                    self.occluder_counted(prims, &packet.ray(l), t_max[l], skip[l], &mut NoCount)
+                })
+                .flatten()
         })
     }
 }

@@ -117,7 +117,7 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::NoCount;
+    use super::super::Query;
     use geometry::{Ray, Sphere, Triangle, Vec3};
 
     #[test]
@@ -183,7 +183,7 @@ mod tests {
             let r = Ray::new(sp.center - Vec3::Y * 5.0, Vec3::Y);
             let h = deep
                 .tree()
-                .nearest(&s, &r, f32::INFINITY, &mut NoCount)
+                .nearest(&s, &r, f32::INFINITY)
                 .unwrap();
             assert_eq!(h.prim, i as u32);
         }
@@ -220,7 +220,7 @@ mod tests {
         // Rays crossing it from either side find it at the plane.
         for (x, d) in [(-1.0, Vec3::X), (11.0, -Vec3::X)] {
             let r = Ray::new(Vec3::new(x, 0.25, 0.25), d);
-            let h = t.tree().nearest(&tris, &r, f32::INFINITY, &mut NoCount);
+            let h = t.tree().nearest(&tris, &r, f32::INFINITY);
             assert_eq!(h.map(|h| (h.prim, h.t)), Some((1, 6.0)));
         }
     }
@@ -247,7 +247,7 @@ mod tests {
                     Some(b) if !h.is_before(&b) => Some(b),
                     _ => Some(h),
                 });
-            let got = t.tree().nearest(&s, &r, f32::INFINITY, &mut NoCount);
+            let got = t.tree().nearest(&s, &r, f32::INFINITY);
             assert_eq!(got, brute, "sphere {i}");
         }
     }

@@ -964,6 +964,7 @@ fn split_events_in_order(
 #[cfg(test)]
 mod tests {
     use super::super::tree::Node;
+    use super::super::Query;
     use super::*;
     use geometry::{Sphere, Triangle, Vec3};
     use proptest::prelude::*;
@@ -1274,7 +1275,7 @@ mod tests {
         let ray = geometry::Ray::new(Vec3::new(0.25, 0.25, -1.0), Vec3::Z);
         let hit = tree
             .tree()
-            .nearest(&tris, &ray, f32::INFINITY, &mut crate::NoCount);
+            .nearest(&tris, &ray, f32::INFINITY);
         assert_eq!(hit.map(|h| h.prim), Some(0));
     }
 

@@ -73,6 +73,13 @@ macro_rules! accel_in_precision {
             clippy::useless_conversion,
             clippy::unnecessary_cast
         )]
+        #[path = "query.rs"]
+        mod query;
+        #[allow(
+            clippy::duplicate_mod,
+            clippy::useless_conversion,
+            clippy::unnecessary_cast
+        )]
         #[path = "runtime.rs"]
         mod runtime;
         #[allow(
@@ -102,6 +109,7 @@ macro_rules! accel_in_precision {
         pub use bsp::BspTree;
         pub use kd::{AxisCost, KdTree, SahCost};
         pub use packet::{LaneMask, ALL_LANES, LANES};
+        pub use query::Query;
         pub use runtime::Accel;
         pub use set::PrimitiveSet;
         pub use tree::{default_max_depth, Node, Tree, MAX_TREE_DEPTH};
@@ -114,5 +122,5 @@ pub mod single;
 
 pub use single::{
     default_max_depth, Aabb, Accel, AxisCost, BruteForce, BspTree, Hit, KdTree, LaneMask, Node,
-    PrimitiveSet, Ray, Real, SahCost, Tree, ALL_LANES, LANES, MAX_TREE_DEPTH,
+    PrimitiveSet, Query, Ray, Real, SahCost, Tree, ALL_LANES, LANES, MAX_TREE_DEPTH,
 };

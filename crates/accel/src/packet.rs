@@ -481,49 +481,52 @@ fn span_walk_from<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
     }
 }
 
-impl Tree {
-    /// [`Tree::nearest`] for each lane of `active` of a packet (other lanes get `None`), each
-    /// answer the single ray's; `active` must be a subset of the packet's own lanes.
-    pub fn nearest_of_packet<S: PrimitiveSet + ?Sized>(
-        &self,
-        prims: &S,
-        packet: &RayPacket,
-        t_max: &[Real; LANES],
-        active: LaneMask,
-    ) -> [Option<Hit>; LANES] {
-        debug_assert_eq!(active & !packet.active & ALL_LANES, 0);
-        let zero = Lanes::splat(0.0);
-        let mut v = Nearest {
-            found: 0,
-            t_limit: Lanes::from_array(*t_max),
-            prim: [0; LANES],
-            u: zero,
-            v: zero,
-        };
-        span_walk(self, prims, packet, t_max, active, &mut v);
-        v.hits()
-    }
+/// The nearest hit of each lane of `active` of `packet` in `tree` (other lanes get `None`)
+/// ([`Query::nearest_packet`]); `active` must be a subset of the packet's own lanes.
+///
+/// [`Query::nearest_packet`]: super::Query::nearest_packet
+pub(super) fn nearest_packet<S: PrimitiveSet + ?Sized>(
+    tree: &Tree,
+    prims: &S,
+    packet: &RayPacket,
+    t_max: &[Real; LANES],
+    active: LaneMask,
+) -> [Option<Hit>; LANES] {
+    debug_assert_eq!(active & !packet.active & ALL_LANES, 0);
+    let zero = Lanes::splat(0.0);
+    let mut v = Nearest {
+        found: 0,
+        t_limit: Lanes::from_array(*t_max),
+        prim: [0; LANES],
+        u: zero,
+        v: zero,
+    };
+    span_walk(tree, prims, packet, t_max, active, &mut v);
+    v.hits()
+}
 
-    /// [`Tree::occluder`] for each lane of `active` of a packet (other lanes get `None`), lane
-    /// `l` skipping `skip[l]`; `active` must be a subset of the packet's own lanes. Whether a
-    /// lane is occluded is the single ray's answer; which occluder is named may differ.
-    pub fn occluder_of_packet<S: PrimitiveSet + ?Sized>(
-        &self,
-        prims: &S,
-        packet: &RayPacket,
-        t_max: &[Real; LANES],
-        active: LaneMask,
-        skip: &[u32; LANES],
-    ) -> [Option<u32>; LANES] {
-        debug_assert_eq!(active & !packet.active & ALL_LANES, 0);
-        let skipped = || skip.iter().filter(|&&s| s != crate::SKIP_NONE);
-        let mut v = AnyHit {
-            t_max: Lanes::from_array(*t_max),
-            skip: *skip,
-            skip_bits: skipped().fold(0, |bits, &s| bits | 1 << (s % 64)),
-            hit: [None; LANES],
-        };
-        span_walk(self, prims, packet, t_max, active, &mut v);
-        v.hit
-    }
+/// An occluder of each lane of `active` of `packet` in `tree` (other lanes get `None`), lane
+/// `l` skipping `skip[l]` ([`Query::occluder_packet`]); `active` must be a subset of the
+/// packet's own lanes. Whether a lane is occluded is the single ray's answer; which occluder
+/// is named may differ.
+///
+/// [`Query::occluder_packet`]: super::Query::occluder_packet
+pub(super) fn occluder_packet<S: PrimitiveSet + ?Sized>(
+    tree: &Tree,
+    prims: &S,
+    packet: &RayPacket,
+    t_max: &[Real; LANES],
+    active: LaneMask,
+    skip: &[u32; LANES],
+) -> [Option<u32>; LANES] {
+    debug_assert_eq!(active & !packet.active & ALL_LANES, 0);
+    let skipped = || skip.iter().filter(|&&s| s != crate::SKIP_NONE);
+    let mut v = AnyHit {
+        t_max: Lanes::from_array(*t_max),
+        skip: *skip,
+        skip_bits: skipped().fold(0, |bits, &s| bits | 1 << (s % 64)),
+        hit: [None; LANES],
+    };
+    span_walk(tree, prims, packet, t_max, active, &mut v);
+    v.hit
 }

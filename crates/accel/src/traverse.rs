@@ -392,52 +392,41 @@ fn walk_from<S, C, V>(
     }
 }
 
-impl Tree {
-    /// The nearest hit with `0 < t <= t_max`, equal to [`crate::BruteForce`]'s.
-    pub fn nearest<S: PrimitiveSet + ?Sized, C: Counter>(
-        &self,
-        prims: &S,
-        ray: &Ray,
-        t_max: Real,
-        c: &mut C,
-    ) -> Option<Hit> {
-        let mut v = Nearest {
-            t_limit: t_max,
-            best: None,
-        };
-        walk(self, prims, ray, t_max, &mut v, c);
-        v.best
-    }
+/// The nearest hit of `ray` with `0 < t <= t_max` in `tree` ([`Query::nearest_counted`]).
+///
+/// [`Query::nearest_counted`]: super::Query::nearest_counted
+pub(super) fn nearest<S: PrimitiveSet + ?Sized, C: Counter>(
+    tree: &Tree,
+    prims: &S,
+    ray: &Ray,
+    t_max: Real,
+    c: &mut C,
+) -> Option<Hit> {
+    let mut v = Nearest {
+        t_limit: t_max,
+        best: None,
+    };
+    walk(tree, prims, ray, t_max, &mut v, c);
+    v.best
+}
 
-    /// Whether any primitive is hit with `0 < t <= t_max`; stops at the first one found.
-    pub fn occluded<S: PrimitiveSet + ?Sized, C: Counter>(
-        &self,
-        prims: &S,
-        ray: &Ray,
-        t_max: Real,
-        c: &mut C,
-    ) -> bool {
-        self.occluder(prims, ray, t_max, crate::SKIP_NONE, c)
-            .is_some()
-    }
-
-    /// A primitive other than `skip` hit with `0 < t <= t_max` (the first one found, not
-    /// necessarily the nearest), or `None` when there is none: [`Tree::occluded`] naming its
-    /// occluder. `skip` is for the surface a shadow ray leaves, when it cannot occlude it.
-    pub fn occluder<S: PrimitiveSet + ?Sized, C: Counter>(
-        &self,
-        prims: &S,
-        ray: &Ray,
-        t_max: Real,
-        skip: u32,
-        c: &mut C,
-    ) -> Option<u32> {
-        let mut v = AnyHit {
-            t_max,
-            skip,
-            hit: None,
-        };
-        walk(self, prims, ray, t_max, &mut v, c);
-        v.hit
-    }
+/// A primitive other than `skip` hit by `ray` with `0 < t <= t_max` in `tree`, the first one
+/// found ([`Query::occluder_counted`]).
+///
+/// [`Query::occluder_counted`]: super::Query::occluder_counted
+pub(super) fn occluder<S: PrimitiveSet + ?Sized, C: Counter>(
+    tree: &Tree,
+    prims: &S,
+    ray: &Ray,
+    t_max: Real,
+    skip: u32,
+    c: &mut C,
+) -> Option<u32> {
+    let mut v = AnyHit {
+        t_max,
+        skip,
+        hit: None,
+    };
+    walk(tree, prims, ray, t_max, &mut v, c);
+    v.hit
 }

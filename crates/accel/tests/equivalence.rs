@@ -5,7 +5,7 @@
 
 use accel::{
     Accel, AccelKind, AccelParams, BspParams, KdBuild, KdParams, LaneMask, NoCount, PrimitiveSet,
-    ALL_LANES, LANES, SKIP_NONE,
+    Query, ALL_LANES, LANES, SKIP_NONE,
 };
 use geometry::{
     Aabb, Hit, Lanes, PacketHits, Primitive, Ray, RayPacket, Real, Sphere, Triangle, Vec3,
@@ -258,8 +258,9 @@ fn check_packets(
         let limits: [Real; LANES] = std::array::from_fn(|l| t_max * [1.0, 0.5, 1.0, 2.0][l]);
         for active in [ALL_LANES, 0b1011 >> (n % 2), 0] {
             for tree in trees.iter().chain([brute]) {
-                let near = tree.nearest_packet(s, &packet, &limits, active);
-                let occ = tree.occluder_packet(s, &packet, &limits, active, &[SKIP_NONE; LANES]);
+                let lanes = RayPacket::new(&packet, active & ALL_LANES);
+                let near = tree.nearest_packet(s, &lanes, &limits, active);
+                let occ = tree.occluder_packet(s, &lanes, &limits, active, &[SKIP_NONE; LANES]);
                 // Each lane skipping its nearest primitive (lane 2 skipping none): what else
                 // occludes is brute force's answer with the same skip.
                 let skip: [u32; LANES] = std::array::from_fn(|l| {
@@ -267,7 +268,7 @@ fn check_packets(
                         .nearest(s, &packet[l], limits[l])
                         .map_or(SKIP_NONE, |h| if l == 2 { SKIP_NONE } else { h.prim })
                 });
-                let occ_skip = tree.occluder_packet(s, &packet, &limits, active, &skip);
+                let occ_skip = tree.occluder_packet(s, &lanes, &limits, active, &skip);
                 for l in 0..LANES {
                     let on = active >> l & 1 != 0;
                     let want = brute.nearest(s, &packet[l], limits[l]).filter(|_| on);
@@ -438,8 +439,8 @@ fn all_primitives_in_one_plane_and_at_one_point() {
 /// (The f64 four-lane primitive tests are checked through the world in `tests/`.)
 #[test]
 fn double_precision_packets_match_brute_force() {
-    use accel::double::{Accel, PrimitiveSet};
-    use geometry::double::{Ray, Sphere, Triangle, Vec3};
+    use accel::double::{Accel, PrimitiveSet, Query};
+    use geometry::double::{Ray, RayPacket, Sphere, Triangle, Vec3};
     let mut tris = Vec::new();
     for i in 0..6 {
         for j in 0..6 {
@@ -476,9 +477,10 @@ fn double_precision_packets_match_brute_force() {
                 (&sphere_accels, &sphere_brute, &spheres),
             ] {
                 for a in accels {
-                    let near = a.nearest_packet(prims, &rays, &t_max, ALL_LANES);
+                    let packet = RayPacket::new(&rays, ALL_LANES);
+                    let near = a.nearest_packet(prims, &packet, &t_max, ALL_LANES);
                     let occ =
-                        a.occluder_packet(prims, &rays, &t_max, ALL_LANES, &[SKIP_NONE; LANES]);
+                        a.occluder_packet(prims, &packet, &t_max, ALL_LANES, &[SKIP_NONE; LANES]);
                     for l in 0..LANES {
                         let want = brute.nearest(prims, &rays[l], f64::INFINITY);
                         assert_eq!(near[l], want, "{:?} lane {l} ({x}, {y})", a.kind());

@@ -1,7 +1,7 @@
 //! The Whitted integrator: hard shadows from point lights, Lambert plus Phong, mirror
 //! reflection, following the peers' shading (`embree_whitted.c`, `nff2pov.py`) term for term.
 
-use super::acc::{Accel, Counter, LaneMask, PrimitiveSet, LANES};
+use super::acc::{Accel, Counter, LaneMask, PrimitiveSet, Query, LANES};
 use super::geo::{
     lane_vec3s, offset_ray_origin, offset_ray_origin_lanes, vec3_lanes, Hit, Lanes, Ray, RayPacket,
     Real, Vec3,
@@ -361,7 +361,7 @@ impl<'a> Whitted<'a> {
         let w = self.world;
         let hits = self
             .accel
-            .nearest_of_packet(w, packet, &[Real::INFINITY; LANES], active);
+            .nearest_packet(w, packet, &[Real::INFINITY; LANES], active);
         let mut color = [Color::ZERO; LANES];
         let mut live = [None; LANES];
         for l in 0..LANES {
@@ -419,7 +419,7 @@ impl<'a> Whitted<'a> {
             if trace != 0 {
                 let found =
                     self.accel
-                        .occluder_of_packet(w, &samples.packet, &samples.t_max, trace, &skip);
+                        .occluder_packet(w, &samples.packet, &samples.t_max, trace, &skip);
                 for (l, f) in found.iter().enumerate() {
                     if let Some(p) = f {
                         occluded |= 1 << l;

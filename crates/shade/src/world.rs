@@ -571,6 +571,7 @@ impl PrimitiveSet for World {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use accel::Query;
     use glam::DVec3;
     use scene::{Mesh, SphereDesc};
 
@@ -900,7 +901,7 @@ mod tests {
         let at = |o: Vec3, d: Vec3| {
             let r = Ray::new(o, d);
             let h = brute
-                .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
+                .nearest(&w, &r, Real::INFINITY)
                 .unwrap();
             // (hit a sphere, convex toward the faced normal)
             (
@@ -929,7 +930,7 @@ mod tests {
         // From above: faced normal +z; at x = 0 the blend is straight up.
         let r = Ray::new(Vec3::new(0.0, -0.5, 1.0), -Vec3::Z);
         let h = accel::BruteForce::new(&w)
-            .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
+            .nearest(&w, &r, Real::INFINITY)
             .unwrap();
         let s = w.surface(&r, &h);
         assert_eq!(s.geometric_normal, Vec3::Z);
@@ -941,7 +942,7 @@ mod tests {
         // At x = 0.5 the blend is 3/4 a + 1/4 b, normalised.
         let r = Ray::new(Vec3::new(0.5, -0.5, 1.0), -Vec3::Z);
         let h = accel::BruteForce::new(&w)
-            .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
+            .nearest(&w, &r, Real::INFINITY)
             .unwrap();
         let s = w.surface(&r, &h);
         let want = (a * 0.75 + b * 0.25).normalize();
@@ -953,7 +954,7 @@ mod tests {
         // From below: both normals flip to -z's side.
         let r = Ray::new(Vec3::new(0.5, -0.5, -1.0), Vec3::Z);
         let h = accel::BruteForce::new(&w)
-            .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
+            .nearest(&w, &r, Real::INFINITY)
             .unwrap();
         let s = w.surface(&r, &h);
         assert_eq!(s.geometric_normal, -Vec3::Z);
