@@ -96,9 +96,9 @@ impl Query for BruteForce {
 
 #[cfg(test)]
 mod tests {
+    use super::super::geo::{Sphere, Vec3};
+    use super::super::{Accel, AccelKind, RayCounts};
     use super::*;
-    use crate::{Accel, AccelKind, RayCounts};
-    use geometry::{Sphere, Vec3};
 
     #[test]
     fn nearest_and_ties_by_lowest_index() {

@@ -116,9 +116,9 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::super::geo::{Ray, Sphere, Triangle, Vec3};
     use super::super::Query;
-    use geometry::{Ray, Sphere, Triangle, Vec3};
+    use super::*;
 
     #[test]
     fn splits_at_the_midpoint_of_the_longest_axis_and_copies_straddlers() {
@@ -152,7 +152,7 @@ mod tests {
     #[test]
     fn stops_at_min_prims_and_max_depth() {
         let s: Vec<Sphere> = (0..64)
-            .map(|i| Sphere::new(Vec3::new(i as f32 * 3.0, 0.0, 0.0), 1.0))
+            .map(|i| Sphere::new(Vec3::new(i as Real * 3.0, 0.0, 0.0), 1.0))
             .collect();
         let few = BspTree::build(
             &s,
@@ -181,10 +181,7 @@ mod tests {
         // Every sphere stays reachable.
         for (i, sp) in s.iter().enumerate() {
             let r = Ray::new(sp.center - Vec3::Y * 5.0, Vec3::Y);
-            let h = deep
-                .tree()
-                .nearest(&s, &r, f32::INFINITY)
-                .unwrap();
+            let h = deep.tree().nearest(&s, &r, Real::INFINITY).unwrap();
             assert_eq!(h.prim, i as u32);
         }
     }
@@ -220,7 +217,7 @@ mod tests {
         // Rays crossing it from either side find it at the plane.
         for (x, d) in [(-1.0, Vec3::X), (11.0, -Vec3::X)] {
             let r = Ray::new(Vec3::new(x, 0.25, 0.25), d);
-            let h = t.tree().nearest(&tris, &r, f32::INFINITY);
+            let h = t.tree().nearest(&tris, &r, Real::INFINITY);
             assert_eq!(h.map(|h| (h.prim, h.t)), Some((1, 6.0)));
         }
     }
@@ -228,7 +225,7 @@ mod tests {
     #[test]
     fn a_dense_soup_does_not_multiply_references_without_bound() {
         // 20k spheres far larger than the cells the default depth (about 27) would make.
-        let mut x = 0.37f32;
+        let mut x: Real = 0.37;
         let mut next = || {
             x = (x * 9.73 + 0.329).fract();
             x
@@ -242,12 +239,12 @@ mod tests {
         for (i, sp) in s.iter().enumerate().step_by(97) {
             let r = Ray::new(sp.center - Vec3::Z * 2.0, Vec3::Z);
             let brute = (0..s.len() as u32)
-                .filter_map(|j| crate::PrimitiveSet::intersect(&s, j, &r, f32::INFINITY))
-                .fold(None, |b: Option<geometry::Hit>, h| match b {
+                .filter_map(|j| super::super::PrimitiveSet::intersect(&s, j, &r, Real::INFINITY))
+                .fold(None, |b: Option<super::super::geo::Hit>, h| match b {
                     Some(b) if !h.is_before(&b) => Some(b),
                     _ => Some(h),
                 });
-            let got = t.tree().nearest(&s, &r, f32::INFINITY);
+            let got = t.tree().nearest(&s, &r, Real::INFINITY);
             assert_eq!(got, brute, "sphere {i}");
         }
     }

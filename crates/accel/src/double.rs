@@ -1,3 +1,8 @@
 //! The accelerators in double precision (over `geometry::double`).
 
-accel_in_precision!(double);
+use ::geometry::double as geo;
+
+#[allow(clippy::duplicate_mod)]
+#[path = "per_precision.rs"]
+mod per_precision;
+pub use per_precision::*;

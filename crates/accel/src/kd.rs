@@ -963,10 +963,10 @@ fn split_events_in_order(
 
 #[cfg(test)]
 mod tests {
+    use super::super::geo::{Sphere, Triangle, Vec3};
     use super::super::tree::Node;
     use super::super::Query;
     use super::*;
-    use geometry::{Sphere, Triangle, Vec3};
     use proptest::prelude::*;
 
     /// The default parameters with the exact sweep at every node (the reference builder's).
@@ -1092,14 +1092,15 @@ mod tests {
         out.nodes[at] = Node::inner(k, s, right_index);
     }
 
-    fn grid() -> impl Strategy<Value = f32> {
-        (0i32..=6).prop_map(|i| i as f32 * 0.5)
+    fn grid() -> impl Strategy<Value = Real> {
+        (0i32..=6).prop_map(|i| i as Real * 0.5)
     }
 
     fn point() -> impl Strategy<Value = Vec3> {
         prop_oneof![
             (grid(), grid(), grid()).prop_map(|(x, y, z)| Vec3::new(x, y, z)),
-            (0.0f32..3.0, 0.0f32..3.0, 0.0f32..3.0).prop_map(|(x, y, z)| Vec3::new(x, y, z)),
+            ((0.0 as Real)..3.0, (0.0 as Real)..3.0, (0.0 as Real)..3.0)
+                .prop_map(|(x, y, z)| Vec3::new(x, y, z)),
         ]
     }
 
@@ -1131,7 +1132,7 @@ mod tests {
         #[test]
         fn sphere_scenes_match_too(
             centres in prop::collection::vec(point(), 0..40),
-            r in 0.05f32..1.0,
+            r in (0.05 as Real)..1.0,
         ) {
             let spheres: Vec<Sphere> = centres.into_iter().map(|c| Sphere::new(c, r)).collect();
             let params = exact_params();
@@ -1147,7 +1148,7 @@ mod tests {
     fn parallel_build_equals_the_sequential_layout() {
         // Large enough to take the rayon path at the top; the naive builder is sequential.
         let mut tris = Vec::new();
-        let mut x = 0.5f32;
+        let mut x: Real = 0.5;
         for _ in 0..(PARALLEL_MIN_PRIMS + 1500) {
             // A cheap deterministic scatter.
             x = (x * 3.7 + 0.123).fract();
@@ -1240,12 +1241,12 @@ mod tests {
 
     #[test]
     fn negative_zero_and_nan_bounds() {
-        assert_eq!(event_pos(-0.0).to_bits(), 0.0f32.to_bits());
+        assert_eq!(event_pos(-0.0).to_bits(), (0.0 as Real).to_bits());
         assert!(ordered_bits(-1.0) < ordered_bits(-0.5));
         assert!(ordered_bits(-0.5) < ordered_bits(0.0));
-        assert!(ordered_bits(0.0) < ordered_bits(f32::INFINITY));
+        assert!(ordered_bits(0.0) < ordered_bits(Real::INFINITY));
         // Packed events keep position and kind, and sort by position, then kind.
-        let xs = [f32::NEG_INFINITY, -3.5, -1e-30, 0.0, 1e-30, 2.0, f32::MAX];
+        let xs = [Real::NEG_INFINITY, -3.5, -1e-30, 0.0, 1e-30, 2.0, Real::MAX];
         for (i, &x) in xs.iter().enumerate() {
             for kind in [END, PLANAR, START] {
                 assert_eq!(unpack_event(packed_event(x, kind)), (x, kind));
@@ -1259,7 +1260,7 @@ mod tests {
         // A sphere with NaN bounds is left out of the tree instead of poisoning it.
         let spheres = vec![
             Sphere::new(Vec3::ZERO, 1.0),
-            Sphere::new(Vec3::splat(f32::NAN), 1.0),
+            Sphere::new(Vec3::splat(Real::NAN), 1.0),
             Sphere::new(Vec3::X * 3.0, 1.0),
         ];
         let tree = KdTree::build(&spheres, &KdParams::default());
@@ -1269,13 +1270,11 @@ mod tests {
         // A NaN vertex does not make triangle bounds NaN (min/max skip it); the tree stays exact.
         let tris = vec![
             Triangle::new(Vec3::ZERO, Vec3::X, Vec3::Y),
-            Triangle::new(Vec3::splat(f32::NAN), Vec3::X, Vec3::Y),
+            Triangle::new(Vec3::splat(Real::NAN), Vec3::X, Vec3::Y),
         ];
         let tree = KdTree::build(&tris, &KdParams::default());
-        let ray = geometry::Ray::new(Vec3::new(0.25, 0.25, -1.0), Vec3::Z);
-        let hit = tree
-            .tree()
-            .nearest(&tris, &ray, f32::INFINITY);
+        let ray = super::super::geo::Ray::new(Vec3::new(0.25, 0.25, -1.0), Vec3::Z);
+        let hit = tree.tree().nearest(&tris, &ray, Real::INFINITY);
         assert_eq!(hit.map(|h| h.prim), Some(0));
     }
 
@@ -1292,7 +1291,7 @@ mod tests {
     #[test]
     fn binned_builds_a_tree_close_to_the_exact_one() {
         let mut tris = Vec::new();
-        let mut x = 0.25f32;
+        let mut x: Real = 0.25;
         for _ in 0..20_000 {
             x = (x * 7.77 + 0.219).fract();
             let p = Vec3::new(

@@ -282,8 +282,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn node_is_eight_bytes_and_round_trips() {
-        assert_eq!(std::mem::size_of::<Node>(), 8);
+    fn node_is_two_reals_and_round_trips() {
+        // 8 bytes in f32, 16 in f64.
+        assert_eq!(std::mem::size_of::<Node>(), 2 * std::mem::size_of::<Real>());
         let n = Node::inner(2, -1.5, 12345);
         assert!(!n.is_leaf());
         assert_eq!((n.axis(), n.split(), n.right_child()), (2, -1.5, 12345));
