@@ -8,7 +8,6 @@
 
 use super::geo;
 
-mod binned;
 mod brute;
 mod bsp;
 mod kd;

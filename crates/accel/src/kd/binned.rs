@@ -5,14 +5,14 @@
 //! A node with many primitives counts the minima and maxima of its primitives' clipped bounds
 //! into a fixed number of bins per axis and evaluates the SAH at the bin boundaries only: O(N)
 //! per node instead of a sweep over sorted events. Nodes of at most [`EXACT_BELOW`](crate::EXACT_BELOW)
-//! primitives switch to the exact sweep of `kd.rs`, where the candidates matter most. The root's
+//! primitives switch to the exact sweep ([`super::exact`]), where the candidates matter most. The root's
 //! binning and partition run over parallel chunks: there, one node holds every primitive and
 //! the subtree parallelism has nothing to split yet.
 
-use super::geo::{Aabb, Lanes, Real};
-use super::kd::{Builder, SplitChoice};
-use super::tree::{Subtree, PARALLEL_MIN_PRIMS};
-use super::PrimitiveSet;
+use super::super::geo::{Aabb, Lanes, Real};
+use super::super::tree::{Subtree, PARALLEL_MIN_PRIMS};
+use super::super::PrimitiveSet;
+use super::{Builder, SplitChoice};
 use rayon::prelude::*;
 
 /// The binning of one build.
