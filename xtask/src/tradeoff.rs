@@ -203,8 +203,14 @@ pub fn sweep(none_stride: u32) -> Vec<Setting> {
     let mut s = vec![base.clone()];
     for (label, build) in [
         ("kd exact".to_string(), KdBuild::Exact),
-        ("kd binned:8".to_string(), KdBuild::binned(8)),
-        ("kd binned:32".to_string(), KdBuild::binned(32)),
+        (
+            "kd binned:8".to_string(),
+            KdBuild::binned(8).expect("8 bins"),
+        ),
+        (
+            "kd binned:32".to_string(),
+            KdBuild::binned(32).expect("32 bins"),
+        ),
     ] {
         s.push(kd(
             "kd build",

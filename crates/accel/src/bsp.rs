@@ -24,7 +24,13 @@ pub struct BspTree {
 
 impl BspTree {
     /// Builds the tree; primitives with empty or NaN bounds are left out (they are never hit).
+    ///
+    /// # Panics
+    /// When `params` are invalid ([`BspParams::validate`] names the problem).
     pub fn build<S: PrimitiveSet + ?Sized>(prims: &S, params: &BspParams) -> Self {
+        if let Err(e) = params.validate() {
+            panic!("invalid BSP parameters: {e}");
+        }
         let (items, bounds) = bounded_items(prims);
         let max_depth = params
             .max_depth
@@ -33,13 +39,13 @@ impl BspTree {
         let builder = Builder {
             prims,
             max_depth,
-            min_prims: params.min_prims.max(1) as usize,
+            min_prims: params.min_prims as usize,
         };
         let mut out = Subtree::default();
         builder.node(items, bounds, 0, &mut out);
-        let cost = super::KdParams::default();
+        let (c_t, c_i) = BspParams::STATS_COSTS;
         BspTree {
-            tree: Tree::new(out, bounds, cost.c_t.into(), cost.c_i.into()),
+            tree: Tree::new(out, bounds, c_t.into(), c_i.into()),
         }
     }
 

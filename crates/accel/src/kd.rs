@@ -21,6 +21,7 @@
 use super::geo::{Aabb, Real};
 use super::tree::{bounded_items, default_max_depth, Subtree, Tree, MAX_TREE_DEPTH};
 use super::{KdBuild, KdParams, PrimitiveSet};
+use crate::params::ParamError;
 
 mod binned;
 mod count;
@@ -42,12 +43,15 @@ pub struct SahCost {
 }
 
 impl SahCost {
-    pub fn new(params: &KdParams) -> Self {
-        SahCost {
+    /// The cost of `params`' `C_T`, `C_I` and empty bonus, or why they are invalid (`C_T` and
+    /// `C_I` finite and positive, the bonus in `[0, 1)`).
+    pub fn new(params: &KdParams) -> Result<Self, ParamError> {
+        crate::params::check_sah(params.c_t, params.c_i, params.empty_bonus)?;
+        Ok(SahCost {
             c_t: params.c_t.into(),
             c_i: params.c_i.into(),
-            empty_factor: 1.0 - f64::from(params.empty_bonus.clamp(0.0, 1.0)),
-        }
+            empty_factor: 1.0 - f64::from(params.empty_bonus),
+        })
     }
 
     /// Cost of not splitting a node of `n` primitives.
@@ -177,6 +181,9 @@ pub struct KdTree {
 
 impl KdTree {
     /// Builds the tree in O(N log N); primitives with empty or NaN bounds are left out.
+    ///
+    /// # Panics
+    /// When `params` are invalid ([`KdParams::validate`] names the problem).
     pub fn build<S: PrimitiveSet + ?Sized>(prims: &S, params: &KdParams) -> Self {
         let (sub, bounds) = build_subtree(prims, params);
         KdTree {
@@ -205,12 +212,15 @@ fn build_subtree_sorting_below<S: PrimitiveSet + ?Sized>(
     sort_below: usize,
     count_below: usize,
 ) -> (Subtree, Aabb) {
+    if let Err(e) = params.validate() {
+        panic!("invalid kd-tree parameters: {e}");
+    }
     let (items, bounds) = bounded_items(prims);
     let builder = Builder {
         prims,
         sort_below,
         count_below: count_below.min(COUNT_BELOW),
-        cost: SahCost::new(params),
+        cost: SahCost::new(params).expect("checked by KdParams::validate"),
         min_gain: match params.build {
             KdBuild::Exact => 0.0,
             KdBuild::Binned { .. } => crate::params::MIN_GAIN,
@@ -226,7 +236,7 @@ fn build_subtree_sorting_below<S: PrimitiveSet + ?Sized>(
         KdBuild::Exact => builder.exact(&items, bounds, 0, &mut out),
         KdBuild::Binned { bins, exact_below } => {
             let how = binned::Binning {
-                bins: bins.max(2) as usize,
+                bins: bins as usize,
                 exact_below: exact_below as usize,
             };
             binned::node(&builder, &how, items, bounds, 0, &mut out)

@@ -21,7 +21,10 @@ pub use counter::{Counter, NoCount, RayCounts};
 
 /// The `skip` of an any-hit query that skips no primitive.
 pub const SKIP_NONE: u32 = u32::MAX;
-pub use params::{AccelKind, AccelParams, BspParams, KdBuild, KdParams, DEFAULT_BINS, EXACT_BELOW};
+pub use params::{
+    AccelKind, AccelParams, BspParams, KdBuild, KdParams, ParamError, BINS_RANGE, DEFAULT_BINS,
+    EXACT_BELOW,
+};
 pub use stats::TreeStats;
 
 pub mod double;

@@ -79,19 +79,20 @@ struct Args {
           value_parser = clap::value_parser!(u32).range(1..))]
     min_prims: u32,
     /// kd-tree: cost of a traversal step (C_T in the SAH).
-    #[arg(long, default_value_t = accel::KdParams::default().c_t, value_parser = parse_cost)]
+    #[arg(long, default_value_t = accel::KdParams::default().c_t)]
     ct: f32,
     /// kd-tree: cost of an intersection test (C_I in the SAH).
-    #[arg(long, default_value_t = accel::KdParams::default().c_i, value_parser = parse_cost)]
+    #[arg(long, default_value_t = accel::KdParams::default().c_i)]
     ci: f32,
     /// kd-tree: fraction of the cost taken off splits that cut off empty space (0 = the
     /// paper's cost).
-    #[arg(long, default_value_t = accel::KdParams::default().empty_bonus, value_parser = parse_bonus)]
+    #[arg(long, default_value_t = accel::KdParams::default().empty_bonus)]
     empty_bonus: f32,
     /// kd-tree build: "exact" (every primitive boundary a candidate, O(N log N)) or
     /// "binned[:BINS]" (SAH at BINS-1 planes per axis above 32 primitives, the exact sweep
-    /// below: faster build, slightly worse tree; the picture is the same).
-    #[arg(long, default_value = "binned:128")]
+    /// below: faster build, slightly worse tree; the picture is the same; "binned" alone is
+    /// the default).
+    #[arg(long, default_value_t = accel::KdBuild::default())]
     kd_build: accel::KdBuild,
     /// Precision of geometry, trees and intersection: f32 (default; 8-byte tree nodes) or f64
     /// (16-byte nodes, about twice the primitive memory; exact far from the origin and at
@@ -228,40 +229,19 @@ fn parse_ambient(s: &str) -> Result<f32, String> {
     }
 }
 
-fn parse_cost(s: &str) -> Result<f32, String> {
-    let c: f32 = s.parse().map_err(|e| format!("{e}"))?;
-    if c.is_finite() && c > 0.0 {
-        Ok(c)
-    } else {
-        Err(format!("{s} is not a finite number > 0"))
-    }
-}
-
-fn parse_bonus(s: &str) -> Result<f32, String> {
-    let b: f32 = s.parse().map_err(|e| format!("{e}"))?;
-    if (0.0..1.0).contains(&b) {
-        Ok(b)
-    } else {
-        Err(format!("{s} is not in [0, 1)"))
-    }
-}
-
 impl Args {
-    /// The tree options given on the command line.
-    fn accel_params(&self) -> AccelParams {
-        AccelParams {
-            bsp: BspParams {
-                max_depth: self.max_depth,
-                min_prims: self.min_prims,
-            },
-            kd: KdParams {
-                c_t: self.ct,
-                c_i: self.ci,
-                empty_bonus: self.empty_bonus,
-                max_depth: self.max_depth,
-                build: self.kd_build,
-            },
-        }
+    /// The tree options given on the command line, checked by the accel crate's constructors.
+    fn accel_params(&self) -> Result<AccelParams, accel::ParamError> {
+        Ok(AccelParams {
+            bsp: BspParams::new(self.max_depth, self.min_prims)?,
+            kd: KdParams::new(
+                self.ct,
+                self.ci,
+                self.empty_bonus,
+                self.max_depth,
+                self.kd_build,
+            )?,
+        })
     }
 }
 
@@ -383,6 +363,9 @@ fn main() -> ExitCode {
 }
 
 fn run(args: &Args) -> Result<(), Failure> {
+    let params = args
+        .accel_params()
+        .map_err(|e| Failure::Input(anyhow!("{e}")))?;
     // Check what can be checked before any work.
     let format = Format::from_path(&args.output).map_err(Failure::Input)?;
     if let Err(e) = interrupt::install() {
@@ -474,7 +457,6 @@ fn run(args: &Args) -> Result<(), Failure> {
         progress: Some(&progress),
         cancel: Some(interrupt::flag()),
     };
-    let params = args.accel_params();
     let outcome = match args.precision {
         Precision::F32 => single::run(
             scene, width, height, args.accel, &params, &settings, &stages, control,
@@ -733,6 +715,10 @@ mod tests {
         assert!(parse(&[]).is_ok());
         let a = parse(&[]).unwrap();
         assert_eq!((a.depth, a.ambient, a.accel), (3, 0.0, AccelKind::Kd));
+        assert_eq!(a.kd_build, accel::KdBuild::default());
+        assert_eq!(a.accel_params(), Ok(AccelParams::default()));
+        let bad_ct = parse(&["--ct", "0"]).unwrap().accel_params().unwrap_err();
+        assert!(bad_ct.to_string().contains("C_T"), "{bad_ct}");
         for (name, kind) in [
             ("none", AccelKind::None),
             ("bsp", AccelKind::Bsp),

@@ -13,7 +13,7 @@ use super::{SahCost, SplitChoice};
 /// primitive (O(N^2) per node). It shares only the cost function and the rule for which
 /// primitives are clipped again (straddlers only) with the real builder.
 pub(super) fn naive_build<S: PrimitiveSet + ?Sized>(prims: &S, params: &KdParams) -> Subtree {
-    let cost = SahCost::new(params);
+    let cost = SahCost::new(params).unwrap();
     let (items, bounds) = bounded_items(prims);
     let max_depth = params
         .max_depth

@@ -100,7 +100,8 @@ fn sah_cost_of_halves_and_flat_cells() {
         c_i: 1.0,
         empty_bonus: 0.0,
         ..KdParams::default()
-    });
+    })
+    .unwrap();
     let cube = Aabb::new(Vec3::ZERO, Vec3::ONE);
     // Halving a unit cube: each half has area 4 of the cube's 6.
     let k = cost.split(&cube, 0, 0.5, 3, 3);
@@ -116,7 +117,8 @@ fn sah_cost_of_halves_and_flat_cells() {
         c_i: 1.0,
         empty_bonus: 0.5,
         ..KdParams::default()
-    });
+    })
+    .unwrap();
     assert_eq!(
         bonus.split(&cube, 0, 0.5, 0, 3),
         0.5 * cost.split(&cube, 0, 0.5, 0, 3)
@@ -152,7 +154,7 @@ fn sweep_counts_planar_primitives_on_the_cheaper_side() {
         ]
     );
     let cell = Aabb::new(Vec3::ZERO, Vec3::new(2.0, 1.0, 1.0));
-    let cost = SahCost::new(&KdParams::default());
+    let cost = SahCost::new(&KdParams::default()).unwrap();
     let mut best = None;
     sweep(&cost, &cell, 0, &events[0], 3, &mut best);
     let b = best.unwrap();
@@ -204,12 +206,16 @@ fn negative_zero_and_nan_bounds() {
 }
 
 #[test]
-fn kd_build_names() {
-    assert_eq!("exact".parse(), Ok(KdBuild::Exact));
-    assert_eq!("binned".parse(), Ok(KdBuild::binned(32)));
-    assert_eq!("binned:8".parse(), Ok(KdBuild::binned(8)));
-    for bad in ["binned:1", "binned:x", "binned:", "sah", "exact:3"] {
-        assert!(bad.parse::<KdBuild>().is_err(), "{bad}");
+fn sah_cost_rejects_bad_figures() {
+    for (c_t, c_i, empty_bonus) in [(0.0, 20.0, 0.0), (15.0, f32::NAN, 0.0), (15.0, 20.0, 1.0)] {
+        let params = KdParams {
+            c_t,
+            c_i,
+            empty_bonus,
+            ..KdParams::default()
+        };
+        let e = SahCost::new(&params).unwrap_err();
+        assert!(!e.to_string().is_empty());
     }
 }
 
@@ -228,7 +234,7 @@ fn binned_builds_a_tree_close_to_the_exact_one() {
     }
     let exact = KdTree::build(&tris, &exact_params()).tree().stats();
     let params = KdParams {
-        build: KdBuild::binned(32),
+        build: KdBuild::binned(32).unwrap(),
         ..KdParams::default()
     };
     let binned = KdTree::build(&tris, &params).tree().stats();
