@@ -24,7 +24,13 @@ pub struct BspTree {
 
 impl BspTree {
     /// Builds the tree; primitives with empty or NaN bounds are left out (they are never hit).
+    ///
+    /// # Panics
+    /// When `params` are invalid ([`BspParams::validate`] names the problem).
     pub fn build<S: PrimitiveSet + ?Sized>(prims: &S, params: &BspParams) -> Self {
+        if let Err(e) = params.validate() {
+            panic!("invalid BSP parameters: {e}");
+        }
         let (items, bounds) = bounded_items(prims);
         let max_depth = params
             .max_depth
@@ -33,13 +39,13 @@ impl BspTree {
         let builder = Builder {
             prims,
             max_depth,
-            min_prims: params.min_prims.max(1) as usize,
+            min_prims: params.min_prims as usize,
         };
         let mut out = Subtree::default();
         builder.node(items, bounds, 0, &mut out);
-        let cost = super::KdParams::default();
+        let (c_t, c_i) = BspParams::STATS_COSTS;
         BspTree {
-            tree: Tree::new(out, bounds, cost.c_t.into(), cost.c_i.into()),
+            tree: Tree::new(out, bounds, c_t.into(), c_i.into()),
         }
     }
 
@@ -116,9 +122,9 @@ impl<S: PrimitiveSet + ?Sized> Builder<'_, S> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::geo::{Ray, Sphere, Triangle, Vec3};
+    use super::super::Query;
     use super::*;
-    use crate::NoCount;
-    use geometry::{Ray, Sphere, Triangle, Vec3};
 
     #[test]
     fn splits_at_the_midpoint_of_the_longest_axis_and_copies_straddlers() {
@@ -152,7 +158,7 @@ mod tests {
     #[test]
     fn stops_at_min_prims_and_max_depth() {
         let s: Vec<Sphere> = (0..64)
-            .map(|i| Sphere::new(Vec3::new(i as f32 * 3.0, 0.0, 0.0), 1.0))
+            .map(|i| Sphere::new(Vec3::new(i as Real * 3.0, 0.0, 0.0), 1.0))
             .collect();
         let few = BspTree::build(
             &s,
@@ -181,10 +187,7 @@ mod tests {
         // Every sphere stays reachable.
         for (i, sp) in s.iter().enumerate() {
             let r = Ray::new(sp.center - Vec3::Y * 5.0, Vec3::Y);
-            let h = deep
-                .tree()
-                .nearest(&s, &r, f32::INFINITY, &mut NoCount)
-                .unwrap();
+            let h = deep.tree().nearest(&s, &r, Real::INFINITY).unwrap();
             assert_eq!(h.prim, i as u32);
         }
     }
@@ -220,7 +223,7 @@ mod tests {
         // Rays crossing it from either side find it at the plane.
         for (x, d) in [(-1.0, Vec3::X), (11.0, -Vec3::X)] {
             let r = Ray::new(Vec3::new(x, 0.25, 0.25), d);
-            let h = t.tree().nearest(&tris, &r, f32::INFINITY, &mut NoCount);
+            let h = t.tree().nearest(&tris, &r, Real::INFINITY);
             assert_eq!(h.map(|h| (h.prim, h.t)), Some((1, 6.0)));
         }
     }
@@ -228,7 +231,7 @@ mod tests {
     #[test]
     fn a_dense_soup_does_not_multiply_references_without_bound() {
         // 20k spheres far larger than the cells the default depth (about 27) would make.
-        let mut x = 0.37f32;
+        let mut x: Real = 0.37;
         let mut next = || {
             x = (x * 9.73 + 0.329).fract();
             x
@@ -242,12 +245,12 @@ mod tests {
         for (i, sp) in s.iter().enumerate().step_by(97) {
             let r = Ray::new(sp.center - Vec3::Z * 2.0, Vec3::Z);
             let brute = (0..s.len() as u32)
-                .filter_map(|j| crate::PrimitiveSet::intersect(&s, j, &r, f32::INFINITY))
-                .fold(None, |b: Option<geometry::Hit>, h| match b {
+                .filter_map(|j| super::super::PrimitiveSet::intersect(&s, j, &r, Real::INFINITY))
+                .fold(None, |b: Option<super::super::geo::Hit>, h| match b {
                     Some(b) if !h.is_before(&b) => Some(b),
                     _ => Some(h),
                 });
-            let got = t.tree().nearest(&s, &r, f32::INFINITY, &mut NoCount);
+            let got = t.tree().nearest(&s, &r, Real::INFINITY);
             assert_eq!(got, brute, "sphere {i}");
         }
     }

@@ -570,7 +570,7 @@ impl PrimitiveSet for World {
 
 #[cfg(test)]
 mod tests {
-    use super::super::acc::BruteForce;
+    use super::super::acc::{BruteForce, Query};
     use super::*;
     use glam::DVec3;
     use scene::{Mesh, SphereDesc};
@@ -900,9 +900,7 @@ mod tests {
         let brute = BruteForce::new(&w);
         let at = |o: Vec3, d: Vec3| {
             let r = Ray::new(o, d);
-            let h = brute
-                .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
-                .unwrap();
+            let h = brute.nearest(&w, &r, Real::INFINITY).unwrap();
             // (hit a sphere, convex toward the faced normal)
             (
                 h.prim >= 2,
@@ -929,9 +927,7 @@ mod tests {
         .unwrap();
         // From above: faced normal +z; at x = 0 the blend is straight up.
         let r = Ray::new(Vec3::new(0.0, -0.5, 1.0), -Vec3::Z);
-        let h = BruteForce::new(&w)
-            .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
-            .unwrap();
+        let h = BruteForce::new(&w).nearest(&w, &r, Real::INFINITY).unwrap();
         let s = w.surface(&r, &h);
         assert_eq!(s.geometric_normal, Vec3::Z);
         assert!(
@@ -941,9 +937,7 @@ mod tests {
         );
         // At x = 0.5 the blend is 3/4 a + 1/4 b, normalised.
         let r = Ray::new(Vec3::new(0.5, -0.5, 1.0), -Vec3::Z);
-        let h = BruteForce::new(&w)
-            .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
-            .unwrap();
+        let h = BruteForce::new(&w).nearest(&w, &r, Real::INFINITY).unwrap();
         let s = w.surface(&r, &h);
         let want = vec3_from_f32((a * 0.75 + b * 0.25).normalize());
         assert!(
@@ -953,9 +947,7 @@ mod tests {
         );
         // From below: both normals flip to -z's side.
         let r = Ray::new(Vec3::new(0.5, -0.5, -1.0), Vec3::Z);
-        let h = BruteForce::new(&w)
-            .nearest(&w, &r, Real::INFINITY, &mut accel::NoCount)
-            .unwrap();
+        let h = BruteForce::new(&w).nearest(&w, &r, Real::INFINITY).unwrap();
         let s = w.surface(&r, &h);
         assert_eq!(s.geometric_normal, -Vec3::Z);
         assert!(
