@@ -44,9 +44,13 @@ impl BspTree {
         let mut out = Subtree::default();
         builder.node(items, bounds, 0, &mut out);
         let (c_t, c_i) = BspParams::STATS_COSTS;
-        BspTree {
-            tree: Tree::new(out, bounds, c_t.into(), c_i.into()),
+        let tree = Tree::new(out, bounds, c_t.into(), c_i.into());
+        if cfg!(debug_assertions) {
+            if let Err(e) = super::validate(&tree, prims) {
+                panic!("the BSP build made an invalid tree: {e}");
+            }
         }
+        BspTree { tree }
     }
 
     pub fn tree(&self) -> &Tree {

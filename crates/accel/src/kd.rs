@@ -186,9 +186,13 @@ impl KdTree {
     /// When `params` are invalid ([`KdParams::validate`] names the problem).
     pub fn build<S: PrimitiveSet + ?Sized>(prims: &S, params: &KdParams) -> Self {
         let (sub, bounds) = build_subtree(prims, params);
-        KdTree {
-            tree: Tree::new(sub, bounds, params.c_t.into(), params.c_i.into()),
+        let tree = Tree::new(sub, bounds, params.c_t.into(), params.c_i.into());
+        if cfg!(debug_assertions) {
+            if let Err(e) = super::validate(&tree, prims) {
+                panic!("the kd build made an invalid tree: {e}");
+            }
         }
+        KdTree { tree }
     }
 
     pub fn tree(&self) -> &Tree {

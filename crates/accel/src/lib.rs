@@ -31,6 +31,7 @@ pub mod double;
 pub mod single;
 
 pub use single::{
-    default_max_depth, Aabb, Accel, AxisCost, BruteForce, BspTree, Hit, KdTree, LaneMask, Node,
-    PrimitiveSet, Query, Ray, Real, SahCost, Tree, ALL_LANES, LANES, MAX_TREE_DEPTH,
+    default_max_depth, validate, Aabb, Accel, AxisCost, BruteForce, BspTree, Hit, KdTree, LaneMask,
+    Node, PrimitiveSet, Query, Ray, Real, SahCost, Tree, TreeError, ALL_LANES, LANES,
+    MAX_TREE_DEPTH,
 };

@@ -17,6 +17,7 @@ mod runtime;
 mod set;
 mod traverse;
 mod tree;
+mod validate;
 
 pub use crate::{AccelKind, AccelParams, BspParams, KdBuild, KdParams, TreeStats};
 pub use crate::{Counter, NoCount, RayCounts};
@@ -29,3 +30,4 @@ pub use query::Query;
 pub use runtime::Accel;
 pub use set::PrimitiveSet;
 pub use tree::{default_max_depth, Node, Tree, MAX_TREE_DEPTH};
+pub use validate::{validate, TreeError};

@@ -190,7 +190,7 @@ fn accels(s: &Mixed) -> Vec<Accel> {
         },
         ..AccelParams::default()
     };
-    vec![
+    let built = vec![
         Accel::build(AccelKind::Bsp, s),
         Accel::build(AccelKind::Kd, s),
         Accel::build_with(AccelKind::Kd, s, &exact),
@@ -198,7 +198,20 @@ fn accels(s: &Mixed) -> Vec<Accel> {
         Accel::build_with(AccelKind::Bsp, s, &small),
         Accel::build_with(AccelKind::Kd, s, &small),
         Accel::build_with(AccelKind::Kd, s, &binned),
-    ]
+    ];
+    for a in &built {
+        assert_valid(a, s);
+    }
+    built
+}
+
+/// Panics with the validator's message when `a`'s tree (if any) is not valid over `prims`.
+fn assert_valid<S: PrimitiveSet + ?Sized>(a: &Accel, prims: &S) {
+    if let Some(t) = a.tree() {
+        if let Err(e) = accel::validate(t, prims) {
+            panic!("{} tree invalid: {e}", a.kind());
+        }
+    }
 }
 
 fn check(
@@ -373,6 +386,7 @@ fn empty_and_single_primitive_scenes() {
     let r = Ray::new(Vec3::ZERO, Vec3::X);
     for kind in [AccelKind::Bsp, AccelKind::Kd] {
         let a = Accel::build(kind, &empty);
+        assert_valid(&a, &empty);
         assert!(a.nearest(&empty, &r, Real::INFINITY).is_none());
         assert!(!a.occluded(&empty, &r, Real::INFINITY));
     }
@@ -382,6 +396,7 @@ fn empty_and_single_primitive_scenes() {
     };
     for kind in [AccelKind::Bsp, AccelKind::Kd] {
         let a = Accel::build(kind, &one);
+        assert_valid(&a, &one);
         let h = a.nearest(&one, &r, Real::INFINITY).unwrap();
         assert_eq!((h.prim, h.t), (0, 4.0));
         assert!(!a.occluded(&one, &r, 3.5));
@@ -413,6 +428,7 @@ fn all_primitives_in_one_plane_and_at_one_point() {
     let brute = Accel::build(AccelKind::None, &s);
     for kind in [AccelKind::Bsp, AccelKind::Kd] {
         let a = Accel::build(kind, &s);
+        assert_valid(&a, &s);
         let st = a.stats();
         assert!(st.sah_cost.is_finite() && st.nodes >= 1, "{kind}: {st:?}");
         for i in 0..50 {
@@ -456,6 +472,17 @@ fn double_precision_packets_match_brute_force() {
         .into_iter()
         .map(|k| (Accel::build(k, &tris), Accel::build(k, &spheres)))
         .unzip();
+    for (a, b) in tri_accels.iter().zip(&sphere_accels) {
+        let trees = [
+            (a.tree().unwrap(), &tris as &dyn PrimitiveSet),
+            (b.tree().unwrap(), &spheres),
+        ];
+        for (tree, prims) in trees {
+            if let Err(e) = accel::double::validate(tree, prims) {
+                panic!("{} tree invalid: {e}", a.kind());
+            }
+        }
+    }
     let tri_brute = Accel::build(AccelKind::None, &tris);
     let sphere_brute = Accel::build(AccelKind::None, &spheres);
     let mut checked = 0;
