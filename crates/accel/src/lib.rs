@@ -1,9 +1,10 @@
 //! Acceleration structures over anything with bounds: brute force, midpoint BSP, SAH kd-tree.
 //!
 //! This crate owns the [`PrimitiveSet`] view of a scene's primitives (count, bounds, clipped
-//! bounds, intersection by index), the query interface shared by every accelerator (nearest hit,
-//! any hit up to a distance, for one ray or a packet of [`LANES`] rays), and the accelerators
-//! themselves. Trees store primitive indices only and are queried together with the primitive
+//! bounds, intersection by index), the query interface shared by every accelerator ([`Query`]:
+//! nearest hit, any hit up to a distance, for one ray or a packet of [`LANES`] rays), the
+//! accelerators themselves, their build options with validated defaults ([`KdParams`],
+//! [`BspParams`]) and a tree validator ([`validate`]). Trees store primitive indices only and are queried together with the primitive
 //! set they were built from. A packet's answer is, lane for lane, the single ray's.
 //!
 //! Every precision-dependent item exists in single precision ([`single`], re-exported at the

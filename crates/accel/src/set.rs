@@ -1,3 +1,7 @@
+//! The primitives an accelerator is built over and queried with ([`PrimitiveSet`]): count,
+//! bounds, bounds clipped to a cell, and intersection by index, for one ray or a packet. Slices
+//! and vectors of any [`Primitive`] are sets; a scene mixing kinds implements it itself.
+
 use super::geo::{Aabb, Hit, Lanes, PacketHits, PrimHit, Primitive, Ray, RayPacket, Real};
 use super::LaneMask;
 
