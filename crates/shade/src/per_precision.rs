@@ -13,7 +13,9 @@ mod camera;
 mod precision_impl;
 mod render;
 mod whitted;
+mod whitted_packet;
 mod world;
+mod world_packet;
 
 pub use camera::{Camera, FRAMING_FOV_Y_DEG};
 pub use render::{count_work, render};

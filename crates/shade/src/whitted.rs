@@ -1,11 +1,8 @@
 //! The Whitted integrator: hard shadows from point lights, Lambert plus Phong, mirror
 //! reflection, following the peers' shading (`embree_whitted.c`, `nff2pov.py`) term for term.
 
-use super::acc::{Accel, Counter, LaneMask, PrimitiveSet, LANES};
-use super::geo::{
-    lane_vec3s, offset_ray_origin, offset_ray_origin_lanes, vec3_lanes, Hit, Lanes, Ray, RayPacket,
-    Real, Vec3,
-};
+use super::acc::{Accel, Counter, PrimitiveSet};
+use super::geo::{offset_ray_origin, Hit, Ray, Real, Vec3};
 use super::{Camera, PointLight, SurfacePoint, World};
 use crate::stats::{ByKind, Tally};
 use crate::{Color, Settings};
@@ -15,10 +12,10 @@ use std::cell::RefCell;
 
 /// Shadow rays stop this fraction short of the light, as the peers do, so that a light lying
 /// on a surface is not shadowed by that surface.
-const SHADOW_SHORTEN: Real = 1e-5;
+pub(super) const SHADOW_SHORTEN: Real = 1e-5;
 
 /// No primitive in a [`Occluders`] slot.
-const NO_OCCLUDER: u32 = u32::MAX;
+pub(super) const NO_OCCLUDER: u32 = u32::MAX;
 
 /// The last-occluder cache: per bounce depth and light, the primitive that blocked the last
 /// shadow ray toward that light from that depth on this thread (or none, when that ray was
@@ -27,16 +24,16 @@ const NO_OCCLUDER: u32 = u32::MAX;
 /// nothing is tested first. The answer is the same either way (a shadow ray asks whether *any*
 /// primitive is hit), so images do not change.
 #[derive(Debug)]
-struct Occluders {
+pub(super) struct Occluders {
     /// The [`World::id`] the slots refer to (0: none yet).
     world: u64,
-    prims: Vec<u32>,
+    pub(super) prims: Vec<u32>,
 }
 
 impl Occluders {
     /// Readies the slots for `world`: cleared when the world changed, grown (the only
     /// allocation, once per thread and world) when it has more lights.
-    fn prepare(&mut self, world: &World, max_depth: u32) {
+    pub(super) fn prepare(&mut self, world: &World, max_depth: u32) {
         if self.world != world.id() {
             self.world = world.id();
             self.prims.clear();
@@ -49,7 +46,7 @@ impl Occluders {
 }
 
 thread_local! {
-    static OCCLUDERS: RefCell<Occluders> = const {
+    pub(super) static OCCLUDERS: RefCell<Occluders> = const {
         RefCell::new(Occluders {
             world: 0,
             prims: Vec::new(),
@@ -60,9 +57,9 @@ thread_local! {
 /// Traces rays through a [`World`] with an accelerator built over it.
 #[derive(Clone, Copy, Debug)]
 pub struct Whitted<'a> {
-    world: &'a World,
-    accel: &'a Accel,
-    max_depth: u32,
+    pub(super) world: &'a World,
+    pub(super) accel: &'a Accel,
+    pub(super) max_depth: u32,
     ambient: f32,
 }
 
@@ -185,7 +182,7 @@ impl<'a> Whitted<'a> {
 
     /// The cache slot of light `li` at bounce `depth`.
     #[inline]
-    fn slot(&self, depth: u32, li: usize) -> usize {
+    pub(super) fn slot(&self, depth: u32, li: usize) -> usize {
         depth as usize * self.world.lights().len() + li
     }
 
@@ -207,69 +204,10 @@ impl<'a> Whitted<'a> {
         }
     }
 
-    /// [`Whitted::shading`] for each lane with a hit, four lanes at a time where they hit
-    /// triangles ([`World::surface_lanes`], [`offset_ray_origin_lanes`]): the same frames, bit
-    /// for bit.
-    #[inline]
-    fn shading_lanes(
-        &self,
-        packet: &RayPacket,
-        hits: &[Option<Hit>; LANES],
-    ) -> ([Option<Shading<'a>>; LANES], ShadingLanes) {
-        let surfaces = self.world.surface_lanes(packet, hits);
-        if surfaces.iter().all(Option::is_none) {
-            let zero = [Lanes::ZERO; 3];
-            let points = ShadingLanes {
-                live: 0,
-                position: zero,
-                normal: zero,
-                geometric_normal: zero,
-                origin: zero,
-            };
-            return ([None; LANES], points);
-        }
-        // A lane without a hit is zero throughout.
-        let lanes = |f: fn(&SurfacePoint) -> Vec3| {
-            vec3_lanes(surfaces.map(|s| s.as_ref().map_or(Vec3::ZERO, f)))
-        };
-        let position = lanes(|s| s.position);
-        let ng = lanes(|s| s.geometric_normal);
-        let n = lanes(|s| s.shading_normal);
-        let error = Lanes::from_array(surfaces.map(|s| s.map_or(0.0, |s| s.position_error)));
-        let origin = offset_ray_origin_lanes(position, ng, error);
-        // `ray.dir - n * (2.0 * ray.dir.dot(n))`.
-        let d = packet.dir;
-        let twice = Lanes::splat(2.0) * ((d[0] * n[0] + d[1] * n[1]) + d[2] * n[2]);
-        let refl = lane_vec3s([0, 1, 2].map(|a| d[a] - n[a] * twice));
-        let shading = std::array::from_fn(|l| {
-            let (s, hit) = (surfaces[l]?, hits[l]?);
-            Some(Shading {
-                convex_prim: if self.world.convex_toward_normal(hit.prim, &s) {
-                    hit.prim
-                } else {
-                    SKIP_NONE
-                },
-                material: &self.world.materials()[s.material],
-                origin: origin[l],
-                refl: refl[l],
-                surface: s,
-            })
-        });
-        // The light sampling's lanes are these.
-        let points = ShadingLanes {
-            live: (0..LANES).fold(0, |m, l| m | (surfaces[l].is_some() as LaneMask) << l),
-            position,
-            normal: n,
-            geometric_normal: ng,
-            origin: vec3_lanes(origin),
-        };
-        (shading, points)
-    }
-
     /// `color` (the lights' sum) plus the ambient term and, for a mirror below `max_depth`,
     /// the reflected radiance.
     #[inline]
-    fn ambient_and_mirror<C: Counter>(
+    pub(super) fn ambient_and_mirror<C: Counter>(
         &self,
         sh: &Shading,
         mut color: Color,
@@ -290,175 +228,15 @@ impl<'a> Whitted<'a> {
         }
         color
     }
-
-    /// The colours of the pixels of the 2x2 block at `(x, y)`: lane `l` is pixel
-    /// `(x + l % 2, y + l / 2)`, traced when `active` has it; each is [`Whitted::pixel`]'s
-    /// colour for that pixel, bit for bit, traced as packets (see [`Whitted::trace_packet`]).
-    #[inline]
-    pub fn pixels_2x2<C: Counter>(
-        &self,
-        camera: &Camera,
-        (x, y): (u32, u32),
-        active: LaneMask,
-        samples: &[(Real, Real)],
-        tally: &mut Tally<C>,
-    ) -> [Color; LANES] {
-        // An inactive lane repeats pixel (x, y): a valid ray that is never traced.
-        let rays_at = |(dx, dy): (Real, Real)| camera.packet_2x2((x, y), active, dx, dy);
-        if let [offset] = samples {
-            return self.trace_ray_packet(&rays_at(*offset), active, tally);
-        }
-        let mut sum = [Color::ZERO; LANES];
-        for &offset in samples {
-            let c = self.trace_ray_packet(&rays_at(offset), active, tally);
-            for l in 0..LANES {
-                sum[l] += c[l];
-            }
-        }
-        sum.map(|c| c * (1.0 / samples.len() as f32))
-    }
-
-    /// [`Whitted::trace`] for the lanes of `active` (the others get black), as a packet: the
-    /// primary rays, then per light the shadow rays of the lanes it lights, go through the
-    /// accelerator together; mirror rays are traced one by one. Every lane's colour and the
-    /// ray and hit tallies are those of [`Whitted::trace`], bit for bit.
-    ///
-    /// The accelerator's work is not counted (a packet's traversal steps are not a ray's), so
-    /// renders that count work trace ray by ray.
-    pub fn trace_packet<C: Counter>(
-        &self,
-        rays: &[Ray; LANES],
-        active: LaneMask,
-        tally: &mut Tally<C>,
-    ) -> [Color; LANES] {
-        self.trace_ray_packet(&RayPacket::new(rays, active), active, tally)
-    }
-
-    /// [`Whitted::trace_packet`] for a packet made from lanes (a camera's
-    /// [`Camera::packet_2x2`]); `active` must be a subset of its lanes.
-    pub fn trace_ray_packet<C: Counter>(
-        &self,
-        packet: &RayPacket,
-        active: LaneMask,
-        tally: &mut Tally<C>,
-    ) -> [Color; LANES] {
-        OCCLUDERS.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut occ) => {
-                occ.prepare(self.world, self.max_depth);
-                self.radiance_packet(packet, active, tally, Some(&mut occ.prims))
-            }
-            Err(_) => self.radiance_packet(packet, active, tally, None),
-        })
-    }
-
-    fn radiance_packet<C: Counter>(
-        &self,
-        packet: &RayPacket,
-        active: LaneMask,
-        tally: &mut Tally<C>,
-        mut occluders: Option<&mut Vec<u32>>,
-    ) -> [Color; LANES] {
-        let w = self.world;
-        let hits = self
-            .accel
-            .nearest_of_packet(w, packet, &[Real::INFINITY; LANES], active);
-        let mut color = [Color::ZERO; LANES];
-        let mut live = [None; LANES];
-        for l in 0..LANES {
-            if active >> l & 1 == 0 {
-                continue;
-            }
-            match count_hit(tally, 0, hits[l]) {
-                Some(hit) => live[l] = Some(hit),
-                None => color[l] = w.background(),
-            }
-        }
-        let (shading, points) = self.shading_lanes(packet, &live);
-        // A packet that met nothing (sky) has no light to sample.
-        let lights = if points.live == 0 {
-            &[][..]
-        } else {
-            w.lights()
-        };
-        for (li, light) in lights.iter().enumerate() {
-            let samples = points.toward(light);
-            if samples.lit == 0 {
-                continue;
-            }
-            let mut trace: LaneMask = 0;
-            let mut cached: LaneMask = 0;
-            let mut skip = [SKIP_NONE; LANES];
-            let slot = occluders
-                .as_deref()
-                .map_or(NO_OCCLUDER, |c| c[self.slot(0, li)]);
-            for (l, sh) in shading.iter().enumerate() {
-                let Some(sh) = sh.as_ref().filter(|_| samples.lit >> l & 1 != 0) else {
-                    continue;
-                };
-                tally.rays.shadow += 1;
-                if samples.away >> l & 1 != 0 {
-                    skip[l] = sh.convex_prim;
-                }
-                if slot != NO_OCCLUDER && slot != skip[l] {
-                    cached |= 1 << l;
-                } else {
-                    trace |= 1 << l;
-                }
-            }
-            if cached != 0 {
-                // The last occluder, tested against those lanes at once (the packet test gives
-                // each lane the single-ray test's answer).
-                let t_max = Lanes::from_array(samples.t_max);
-                let blocked = w
-                    .intersect_packet(slot, &samples.packet, t_max, cached)
-                    .mask;
-                trace |= cached & !blocked;
-                cached &= blocked;
-            }
-            let mut occluded = cached;
-            if trace != 0 {
-                let found =
-                    self.accel
-                        .occluder_of_packet(w, &samples.packet, &samples.t_max, trace, &skip);
-                for (l, f) in found.iter().enumerate() {
-                    if let Some(p) = f {
-                        occluded |= 1 << l;
-                        if let Some(c) = occluders.as_deref_mut() {
-                            c[self.slot(0, li)] = *p;
-                        }
-                    }
-                }
-                if occluded == cached {
-                    // Every traced lane was unoccluded: the next packet starts without a guess.
-                    if let Some(c) = occluders.as_deref_mut() {
-                        c[self.slot(0, li)] = NO_OCCLUDER;
-                    }
-                }
-            }
-            for (l, sh) in shading.iter().enumerate() {
-                let Some(sh) = sh.as_ref().filter(|_| samples.lit >> l & 1 != 0) else {
-                    continue;
-                };
-                if occluded >> l & 1 != 0 {
-                    tally.hits.shadow += 1;
-                } else {
-                    color[l] += sh.lit(light, samples.l[l], samples.ndl[l]);
-                }
-            }
-        }
-        for l in 0..LANES {
-            if let Some(sh) = &shading[l] {
-                color[l] =
-                    self.ambient_and_mirror(sh, color[l], 0, tally, occluders.as_deref_mut());
-            }
-        }
-        color
-    }
 }
 
 /// Counts a ray at `depth` (0: primary) and its hit.
 #[inline]
-fn count_hit<C: Counter>(tally: &mut Tally<C>, depth: u32, hit: Option<Hit>) -> Option<Hit> {
+pub(super) fn count_hit<C: Counter>(
+    tally: &mut Tally<C>,
+    depth: u32,
+    hit: Option<Hit>,
+) -> Option<Hit> {
     fn of_kind(k: &mut ByKind, depth: u32) -> &mut u64 {
         if depth == 0 {
             &mut k.primary
@@ -473,16 +251,16 @@ fn count_hit<C: Counter>(tally: &mut Tally<C>, depth: u32, hit: Option<Hit>) -> 
 
 /// What shading needs at a hit, for every light and for the mirror ray.
 #[derive(Clone, Copy)]
-struct Shading<'a> {
-    surface: SurfacePoint,
+pub(super) struct Shading<'a> {
+    pub(super) surface: SurfacePoint,
     /// The primitive hit when it is convex toward the geometric normal (a triangle; a sphere
     /// seen from outside), else `SKIP_NONE`.
-    convex_prim: u32,
-    material: &'a Material,
+    pub(super) convex_prim: u32,
+    pub(super) material: &'a Material,
     /// Where shadow and mirror rays start: the hit point moved off the surface.
-    origin: Vec3,
+    pub(super) origin: Vec3,
     /// The view direction reflected about the shading normal (not normalised).
-    refl: Vec3,
+    pub(super) refl: Vec3,
 }
 
 /// A light as seen from a surface point: its direction `l`, the cosine `n·l`, and the shadow
@@ -495,69 +273,9 @@ struct LightSample {
     t_max: Real,
 }
 
-/// The shading points of a packet's lanes, four lanes per coordinate, for the light samples
-/// of all lanes at once.
-struct ShadingLanes {
-    /// Lanes with a hit.
-    live: LaneMask,
-    position: [Lanes; 3],
-    normal: [Lanes; 3],
-    geometric_normal: [Lanes; 3],
-    origin: [Lanes; 3],
-}
-
-/// A light as seen from the shading points of a packet ([`ShadingLanes::toward`]).
-struct LightLanes {
-    /// Lanes the light reaches (`n·l > 0`): the lanes of `packet`.
-    lit: LaneMask,
-    /// Per lane, the direction `l` to the light and the cosine `n·l`.
-    l: [Vec3; LANES],
-    ndl: [Real; LANES],
-    /// The shadow rays, made straight from lanes, and where they end.
-    packet: RayPacket,
-    t_max: [Real; LANES],
-    /// Lanes whose shadow ray moves away from the tangent plane ([`Shading::cannot_occlude`]'s
-    /// test).
-    away: LaneMask,
-}
-
-impl ShadingLanes {
-    /// [`Shading::toward`] for every lane, with the same operations lane by lane (glam's
-    /// `normalize_or_zero`, `length`, `recip`, `dot` and `Ray::new` spelled out), so the same
-    /// samples and shadow rays; the divisions and square roots, a good part of a shadow
-    /// packet's cost, run four at once, and the rays go to the accelerator as lanes.
-    #[inline]
-    fn toward(&self, light: &PointLight) -> LightLanes {
-        let zero = Lanes::splat(0.0);
-        let lp = light.position.to_array();
-        let from_light = |p: &[Lanes; 3]| [0, 1, 2].map(|a| Lanes::splat(lp[a]) - p[a]);
-        let dot = |x: &[Lanes; 3], y: &[Lanes; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
-        // `normalize_or_zero`: `v * (1 / |v|)` when that factor is finite and positive.
-        let v = from_light(&self.position);
-        let rcp = Lanes::splat(1.0) / dot(&v, &v).sqrt();
-        let unit = rcp.abs().lt(Lanes::splat(Real::INFINITY)) & zero.lt(rcp);
-        let l = v.map(|c| Lanes::select(unit, c * rcp, zero));
-        let ndl = dot(&self.normal, &l);
-        let to_light = from_light(&self.origin);
-        let dist = dot(&to_light, &to_light).sqrt();
-        let lit = self.live & zero.lt(ndl) & zero.lt(dist);
-        let dir = to_light.map(|c| c / dist);
-        let inv_dir = dir.map(|c| Lanes::splat(1.0) / c);
-        let away = lit & Lanes::splat(AWAY_FROM_PLANE).lt(dot(&self.geometric_normal, &dir));
-        LightLanes {
-            lit,
-            l: lane_vec3s(l),
-            ndl: ndl.to_array(),
-            packet: RayPacket::from_lanes(self.origin, dir, inv_dir, lit),
-            t_max: (dist * Lanes::splat(1.0 - SHADOW_SHORTEN)).to_array(),
-            away,
-        }
-    }
-}
-
 /// A shadow ray whose direction `d` has `n_g·d` above this moves away from the tangent plane
 /// ([`Shading::cannot_occlude`]).
-const AWAY_FROM_PLANE: Real = 16.0 * Real::EPSILON;
+pub(super) const AWAY_FROM_PLANE: Real = 16.0 * Real::EPSILON;
 
 impl Shading<'_> {
     /// The primitive a shadow ray `ray` from here cannot hit, for the any-hit query to skip:
@@ -606,7 +324,7 @@ impl Shading<'_> {
     /// What an unoccluded `light` adds, seen in direction `l` at cosine `ndl`:
     /// `I (Kd C (n·L) + Ks max(0, R·L)^shine)`.
     #[inline]
-    fn lit(&self, light: &PointLight, l: Vec3, ndl: Real) -> Color {
+    pub(super) fn lit(&self, light: &PointLight, l: Vec3, ndl: Real) -> Color {
         let m = self.material;
         // Geometry in the build's precision, colour in f32.
         let diffuse = m.color * (m.kd * ndl as f32);
