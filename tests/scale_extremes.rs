@@ -1,4 +1,4 @@
-//! Issue 6's scale and offset extremes: the example scene (`assets/example.nff`) scaled by 1e-6
+//! Scale and offset extremes: the example scene (`assets/example.nff`) scaled by 1e-6
 //! .. 1e6 about the origin and moved 1e2 .. 1e7 away from it (`sahara::fixtures::scaled`: every
 //! point mapped by `p * s + offset` in f64, so every placement shows the same picture), rendered
 //! at 80x60 with none, bsp and kd in f32 and f64, each image compared with the f64 image of the
@@ -8,16 +8,17 @@
 //! precision; no pixel is NaN or Inf; f64 matches the reference within [`TOLERANCE`] at every
 //! scale and offset; f32 does too wherever [`f32_claimed`] says it works.
 //!
-//! Measured at 30d90c3 (`cargo test --release --test scale_extremes -- --nocapture` prints the
+//! What it measures (`cargo test --release --test scale_extremes -- --nocapture` prints the
 //! table): f64 is within 1.8e-7 of the reference everywhere, no pixel off by 1/255; f32 is
 //! within 2.3e-5 at every scale from 1e-6 to 1e6, but moved away from the origin it is off in
 //! 1 pixel at 1e2, 20 at 1e3, 125 at 1e4, 712 at 1e5, 977 at 1e6 and 1877 (of 4800) at 1e7:
 //! its origin offset (up to 256 ulps of the coordinates) grows to 0.016, 0.12, 1, 16 and 128
 //! scene units from 1e3 to 1e7, so contact shadows and then all shadows are lost and
 //! reflections start off their mirror, and at 1e7 the coordinates themselves round to half
-//! units (holes, faceted spheres). Before the error-box offset of 30d90c3, f64 failed at scales 1e3 and 1e6 (449 and
-//! 464 pixels of shadow acne on the ground plane at y = 0) and f32 at 1e-6 (3447 pixels: the
-//! absolute 2^-16 step near the origin put shadow rays past the lights).
+//! units (holes, faceted spheres). The test guards the error-box origin offset
+//! (`geometry::offset_ray_origin`): an offset that ignores the hit point's error bound gives
+//! f64 shadow acne on the ground plane at scales 1e3 and 1e6, and an absolute offset step near
+//! the origin puts f32's shadow rays past the lights at 1e-6.
 
 use sahara::accel::{AccelKind, AccelParams};
 use sahara::fixtures::scaled::{self, Diff, Placement, HEIGHT, WIDTH};

@@ -3,8 +3,8 @@
 //! Shape: `{"scene": {"triangles", "spheres", "lights"}, "accel": {"kind", "build_seconds", ...},
 //! "precision": "f32" | "f64",
 //! "render": {"seconds", "counting_seconds", "width", "height", "spp", "rays": {"primary",
-//! "shadow", "reflection"}, "hits": {...}, "traversal_steps", "intersection_tests"}, "memory": {"primitive_bytes",
-//! "shading_bytes", "accel_bytes", "bytes_per_primitive"}}`. The accel section takes any
+//! "shadow", "reflection"}, "hits": {...}, "traversal_steps", "intersection_tests"},
+//! "memory": {"primitive_bytes", "shading_bytes", "accel_bytes", "bytes_per_primitive"}}`. The accel section takes any
 //! further keys (tree structure figures) through [`AccelSection::extra`].
 
 use serde::Serialize;

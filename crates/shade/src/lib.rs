@@ -7,14 +7,17 @@
 //!   bounds when the scene has no camera;
 //! - [`Whitted`]: the integrator (hard shadows, Lambert + Phong, mirror reflection), matching
 //!   the peer renderers' shading term for term;
-//! - [`Film`] and [`render`]: a linear RGB `f32` image rendered in parallel over tiles, with
-//!   [`RenderStats`] (rays and hits by kind, traversal steps, intersection tests), progress
-//!   reports and cancellation through [`Control`].
+//! - [`Film`] and [`render`]: a linear RGB `f32` image rendered in parallel over tiles (2x2
+//!   pixel blocks as ray packets), with [`RenderStats`] (rays and hits by kind), progress
+//!   reports and cancellation through [`Control`]; [`count_work`], a separate pass that traces
+//!   ray by ray and also counts the accelerator's traversal steps and intersection tests.
 //!
 //! The world, camera, integrator and renderer exist in single precision ([`single`],
 //! re-exported at the crate root) and in double precision ([`double`]), compiled from the
-//! same source files over `geometry`'s and `accel`'s two precisions; radiance, the film,
-//! settings and statistics are f32 and shared. Unit tests of the shared files run in both.
+//! same source files (`per_precision.rs` and the modules it lists) over `geometry`'s and
+//! `accel`'s two precisions; radiance, the film, settings and statistics are f32 and shared.
+//! Unit tests of the shared files run in both. [`Precision`], implemented by [`F32`] and
+//! [`F64`], names one precision's types and functions, for callers generic over it.
 //!
 //! It must not know files, the command line or image formats: loading is `scene`'s job,
 //! encoding and writing images is `render`'s.

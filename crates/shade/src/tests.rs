@@ -594,7 +594,8 @@ fn render_counted(scene: &Scene, kind: AccelKind, w: u32, h: u32) -> Rendered {
 fn a_huge_ground_seen_from_afar_never_shadows_itself() {
     // A 4000 x 4000 ground square, seen at grazing angles from 300 units away, lit from low
     // angles: nothing else is in the scene, so every shadow ray must reach its light. Hit points
-    // from `origin + t dir` (errors growing with t) instead of the vertices gave acne here.
+    // taken as `origin + t dir` (errors growing with t) instead of from the vertices give acne
+    // here.
     for (light_pos, from) in [
         (Vec3::new(900.0, 40.0, 100.0), Vec3::new(0.0, 3.0, -300.0)),
         (Vec3::new(-50.0, 1.0, 1500.0), Vec3::new(10.0, 25.0, 400.0)),

@@ -74,24 +74,9 @@ impl<'a> Whitted<'a> {
         }
     }
 
-    /// The radiance (linear RGB, unclamped) arriving along the primary ray `ray`, whose
-    /// direction must be a unit vector.
-    ///
-    /// At the nearest hit, per light whose direction makes `n·L > 0` with the shading normal
-    /// `n`, one shadow ray goes from the offset hit point toward the light, up to (just short
-    /// of) its distance; an unoccluded light `I` adds `I (Kd C (n·L) + Ks max(0, R·L)^shine)`,
-    /// `R` the view direction reflected about `n` (the specular highlight is white: the light's
-    /// colour, not the material's). Then `ambient Kd C`, and, when `Ks > 0` and fewer than
-    /// `max_depth` bounces were taken, `Ks` times the radiance along `R`. A miss is the
-    /// background colour.
-    ///
-    /// Shadow rays first test the light's last occluder on this thread (see `Occluders`),
-    /// except when the counter counts work: traversal steps and intersection tests measure the
-    /// accelerator, and must not depend on which pixels a thread traced before
-    /// ([`accel::Counter::COUNTS`]).
     /// The colour of pixel `(x, y)`: the mean radiance of the primary rays through the
     /// `samples` offsets in it (see [`sample_offsets`](crate::sample_offsets)), added in order;
-    /// one sample is traced as is. [`render`](super::render) and row-sampled measurements share
+    /// one sample is traced as is. [`render`](super::render()) and row-sampled measurements share
     /// it, so their pixels agree bit for bit.
     #[inline]
     pub fn pixel<C: Counter>(
@@ -111,6 +96,21 @@ impl<'a> Whitted<'a> {
         sum * (1.0 / samples.len() as f32)
     }
 
+    /// The radiance (linear RGB, unclamped) arriving along the primary ray `ray`, whose
+    /// direction must be a unit vector.
+    ///
+    /// At the nearest hit, per light whose direction makes `n·L > 0` with the shading normal
+    /// `n`, one shadow ray goes from the offset hit point toward the light, up to (just short
+    /// of) its distance; an unoccluded light `I` adds `I (Kd C (n·L) + Ks max(0, R·L)^shine)`,
+    /// `R` the view direction reflected about `n` (the specular highlight is white: the light's
+    /// colour, not the material's). Then `ambient Kd C`, and, when `Ks > 0` and fewer than
+    /// `max_depth` bounces were taken, `Ks` times the radiance along `R`. A miss is the
+    /// background colour.
+    ///
+    /// Shadow rays first test the light's last occluder on this thread (see `Occluders`),
+    /// except when the counter counts work: traversal steps and intersection tests measure the
+    /// accelerator, and must not depend on which pixels a thread traced before
+    /// ([`accel::Counter::COUNTS`]).
     #[inline]
     pub fn trace<C: Counter>(&self, ray: &Ray, tally: &mut Tally<C>) -> Color {
         if C::COUNTS {

@@ -1,4 +1,4 @@
-//! The Whitted integrator's packet path: the 2x2 pixel blocks [`super::render`] traces, as
+//! The Whitted integrator's packet path: the 2x2 pixel blocks [`super::render()`] traces, as
 //! four-lane ray packets whose every lane gets [`Whitted::trace`]'s colour and tallies, bit for
 //! bit (see `whitted.rs` for the scalar integrator, whose shading this reuses).
 
@@ -14,8 +14,8 @@ use accel::SKIP_NONE;
 
 impl<'a> Whitted<'a> {
     /// [`Whitted::shading`] for each lane with a hit, four lanes at a time where they hit
-    /// triangles ([`super::World::surface_lanes`], [`offset_ray_origin_lanes`]): the same frames, bit
-    /// for bit.
+    /// triangles ([`super::World::surface_lanes`], [`offset_ray_origin_lanes`]): the same
+    /// frames, bit for bit.
     #[inline]
     fn shading_lanes(
         &self,

@@ -320,9 +320,6 @@ impl World {
             + self.smooth_normals.len() * std::mem::size_of::<[Vec3; 3]>()
     }
 
-    /// Bytes per primitive of the world and an accelerator that keeps `accel_bytes`:
-    /// primitives, shading data and tree over the number of primitives (the figure `--stats`
-    /// and the bench report).
     /// Whether the surface of `prim` at `s` is convex toward `s.geometric_normal`, so that a
     /// ray leaving `s` on that side and moving away from the tangent plane cannot hit `prim`
     /// again: a triangle (a plane) from either side, a sphere from outside only.
@@ -334,6 +331,9 @@ impl World {
         }
     }
 
+    /// Bytes per primitive of the world and an accelerator that keeps `accel_bytes`:
+    /// primitives, shading data and tree over the number of primitives (the figure `--stats`
+    /// and the bench report).
     pub fn bytes_per_primitive(&self, accel_bytes: usize) -> f64 {
         let total = self.primitive_bytes() + self.shading_bytes() + accel_bytes;
         total as f64 / self.len().max(1) as f64
@@ -345,7 +345,6 @@ impl World {
     /// normal of a smooth triangle is the normalised barycentric blend of its vertex normals,
     /// flipped to the geometric normal's side (a blend that vanishes falls back to the
     /// geometric normal).
-    #[inline]
     ///
     /// # Numerical robustness
     /// The hit point is not `origin + t * dir`, whose error grows with the distance travelled,
@@ -353,6 +352,7 @@ impl World {
     /// sphere: errors then scale with the primitive's own coordinates, which is what the origin
     /// offset of Ray Tracing Gems ch. 6 (Waechter & Binder) is sized for. With `ray.at(t)`,
     /// large triangles seen from afar shadow themselves (acne).
+    #[inline]
     pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
         let t_count = self.triangles.len() as u32;
         let (position, magnitude, (mut ng, n)) = if hit.prim < t_count {
