@@ -105,7 +105,7 @@ impl<'a> Whitted<'a> {
     /// ray and hit tallies are those of [`Whitted::trace`], bit for bit.
     ///
     /// The accelerator's work is not counted (a packet's traversal steps are not a ray's), so
-    /// renders that count work trace ray by ray.
+    /// the counting pass ([`crate::count_work`]) traces ray by ray.
     pub fn trace_packet<C: Counter>(
         &self,
         rays: &[Ray; LANES],
