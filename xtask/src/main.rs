@@ -6,8 +6,6 @@
 use clap::{Parser, Subcommand};
 
 mod bench;
-mod chart;
-mod peers;
 mod scaling;
 mod scenes;
 mod tradeoff;

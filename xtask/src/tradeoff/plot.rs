@@ -4,7 +4,7 @@
 //! library is linked): `--font`, else the first `.ttf` under `/usr/share/fonts` (DejaVuSans
 //! preferred).
 
-use super::Record;
+use super::report::Record;
 use anyhow::{anyhow, bail, Context, Result};
 use plotters::prelude::*;
 use plotters::style::FontStyle;

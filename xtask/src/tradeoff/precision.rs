@@ -1,13 +1,13 @@
 //! One precision's worlds, cameras, builds and renders for `cargo xtask tradeoff`: compiled
-//! once per precision (`tradeoff_single.rs`, `tradeoff_double.rs`) over `sahara::shade::$p`
+//! once per precision (`single.rs`, `double.rs`) over `sahara::shade::$p`
 //! and `sahara::accel::$p`, as `crates/render/src/pipeline.rs` is. Films are f32 linear RGB in
 //! both.
 
 // Widening the tree's reals to f64 is a no-op in the f64 build.
 #![allow(clippy::useless_conversion)]
 
+use super::super::sweep::{rows_of, Coverage, Measured, Setting};
 use super::{acc, sh};
-use crate::tradeoff::{rows_of, Coverage, Measured, Setting};
 use anyhow::{anyhow, Result};
 use rayon::prelude::*;
 use sahara::accel::{AccelKind, NoCount};

@@ -3,7 +3,7 @@
 use sahara::accel::single as acc;
 use sahara::shade::single as sh;
 
-#[path = "tradeoff_precision.rs"]
+#[path = "precision.rs"]
 mod precision;
 
 pub use precision::*;

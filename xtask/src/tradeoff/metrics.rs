@@ -5,7 +5,7 @@
 //! differs by more than `1/255` once both are clamped to `[0, 1]` and sRGB-encoded (continuous
 //! values, before rounding to 8 bits); FLIP (NVIDIA's perceptual metric, LDR variant, through
 //! the `nv-flip` crate) compares the 8-bit sRGB images. (The trees' SAH cost is per precision,
-//! in `tradeoff_precision.rs`; its test is here.)
+//! in `precision.rs`; its test is here.)
 
 use sahara::geometry::Vec3;
 

@@ -3,8 +3,8 @@
 use sahara::accel::double as acc;
 use sahara::shade::double as sh;
 
-#[allow(clippy::duplicate_mod)] // the same file as tradeoff_single.rs, over f64
-#[path = "tradeoff_precision.rs"]
+#[allow(clippy::duplicate_mod)] // the same file as single.rs, over f64
+#[path = "precision.rs"]
 mod precision;
 
 pub use precision::*;

@@ -6,8 +6,8 @@
 //! the first sans-serif font found under `/usr/share/fonts` (DejaVu Sans, Liberation Sans, Noto
 //! Sans, then any `.ttf`). The PNG is encoded with `image`.
 
-use crate::bench::report::short_secs;
-use crate::peers::{PeerReport, Renderer, RENDERERS};
+use super::figures::short_secs;
+use super::peers::table::{PeerReport, Renderer, RENDERERS};
 use anyhow::{bail, Context, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
