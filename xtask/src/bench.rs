@@ -23,7 +23,8 @@
 //!
 //! Output: Markdown on stdout and in `target/bench/table2.md`, the records in
 //! `target/bench/table2.json` (`table2-quick.*` for `--quick`, so that CI does not overwrite a
-//! full run).
+//! full run). `--update-readme` also rewrites README.md's Table 2 block and, with `--peers`, its
+//! peers block between their markers ([`readme`]).
 
 mod chart;
 mod config;
@@ -31,6 +32,7 @@ mod figures;
 mod host;
 mod measure;
 mod peers;
+mod readme;
 mod report;
 mod rows;
 mod spec;
@@ -48,7 +50,7 @@ use std::path::Path;
 
 pub fn run(args: &Args) -> Result<()> {
     if let Some(path) = &args.from_json {
-        return reprint(path);
+        return reprint(path, args.update_readme);
     }
     let config = Config::from_args(args)?;
     if cfg!(debug_assertions) {
@@ -110,6 +112,9 @@ pub fn run(args: &Args) -> Result<()> {
         report.bench_s
     );
     write_peer_outputs(&report, &json_path)?;
+    if args.update_readme {
+        readme::update(&workspace_root().join("README.md"), &report)?;
+    }
     Ok(())
 }
 
@@ -125,7 +130,7 @@ fn write_peer_outputs(report: &Report, json_path: &Path) -> Result<()> {
     let png = json_path.with_file_name(format!("{stem}-peers.png"));
     let md = json_path.with_file_name(format!("{stem}-peers.md"));
     chart::draw(peers, &png)?;
-    let section = peers.markdown(&report.machine, Some("assets/docs/peers-render.png"));
+    let section = peers.markdown(&report.machine, Some(readme::PEERS_CHART));
     std::fs::write(&md, section).with_context(|| format!("cannot write {}", md.display()))?;
     println!(
         "wrote {} and {} (copy the chart to assets/docs/peers-render.png for the README)",
@@ -136,7 +141,7 @@ fn write_peer_outputs(report: &Report, json_path: &Path) -> Result<()> {
 }
 
 /// Prints and writes the Markdown of the report saved in `path`.
-fn reprint(path: &Path) -> Result<()> {
+fn reprint(path: &Path, update_readme: bool) -> Result<()> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let report: Report = serde_json::from_str(&text)
@@ -147,5 +152,8 @@ fn reprint(path: &Path) -> Result<()> {
     std::fs::write(&md_path, &md).with_context(|| format!("cannot write {}", md_path.display()))?;
     println!("wrote {}", md_path.display());
     write_peer_outputs(&report, path)?;
+    if update_readme {
+        readme::update(&workspace_root().join("README.md"), &report)?;
+    }
     Ok(())
 }

@@ -26,7 +26,8 @@ enum Command {
     Scenes(scenes::Args),
     /// Measures the paper's Table 2 (build, render and total per scene and accelerator) and
     /// writes target/bench/table2.{md,json}; `--quick` runs it small, in seconds; `--peers` adds
-    /// POV-Ray and Embree on the same job.
+    /// POV-Ray and Embree on the same job; `--update-readme` rewrites README.md's Table 2 and
+    /// peers blocks.
     Bench(bench::Args),
     /// Sweeps the speed/accuracy knobs and reports time against image error, plus the extremes
     /// report; writes target/bench/tradeoff.{md,json,png}; `--quick` runs it small.

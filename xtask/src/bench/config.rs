@@ -59,6 +59,12 @@ pub struct Args {
     /// times. A peer that is not installed is left out with a hint.
     #[arg(long)]
     pub(crate) peers: bool,
+    /// Also rewrite README.md's Table 2 block (between `<!-- table2:begin ... -->` and
+    /// `<!-- table2:end -->`) and, with peers, its peers block (`<!-- peers:begin ... -->`,
+    /// `<!-- peers:end -->`) from this full run or from --from-json's report; the rest of the
+    /// file is kept.
+    #[arg(long, conflicts_with = "quick")]
+    pub(crate) update_readme: bool,
     /// Where nff2pov.py and build_embree.sh are [default: ../shared/peers beside the workspace].
     #[arg(long, value_name = "DIR", requires = "peers")]
     pub(crate) peers_dir: Option<PathBuf>,

@@ -200,9 +200,79 @@ impl Report {
             .find(|r| r.scene == scene && r.accel == accel)
     }
 
-    /// The whole report as Markdown: Table 2 in the paper's layout (ours, the paper's, the
-    /// speed-up), then the details of every run.
+    /// The whole report as Markdown: [`Report::table2_markdown`], then the details of every
+    /// run, the notes and the peer tables.
     pub fn markdown(&self) -> String {
+        let mut s = self.table2_markdown();
+        let _ = writeln!(s);
+        let _ = writeln!(
+            s,
+            "| scene | accel | build s (min–max) | render s (min–max) | rays primary / shadow / reflection | Mrays/s | nodes | leaves | depth | references | N_TS/ray | N_IT/ray | bytes/prim |"
+        );
+        let _ = writeln!(
+            s,
+            "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+        );
+        for r in &self.records {
+            let spread = |x: &Spread| {
+                format!(
+                    "{} ({}–{})",
+                    short_secs(x.median),
+                    short_secs(x.min),
+                    short_secs(x.max)
+                )
+            };
+            let tree = |v: u64| {
+                if r.accel == "none" {
+                    "–".to_string()
+                } else {
+                    v.to_string()
+                }
+            };
+            let rays = if r.estimated {
+                format!(
+                    "{} / {} / {} (in {} rows)",
+                    r.rays.primary, r.rays.shadow, r.rays.reflection, r.sampled_rows
+                )
+            } else {
+                format!(
+                    "{} / {} / {}",
+                    r.rays.primary, r.rays.shadow, r.rays.reflection
+                )
+            };
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {}{} | {} | {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.1} |",
+                r.scene,
+                r.accel,
+                spread(&r.build_s),
+                spread(&r.render_s),
+                if r.estimated { " est." } else { "" },
+                rays,
+                sig3(r.mrays_per_s),
+                tree(r.tree.nodes),
+                tree(r.tree.leaves),
+                tree(u64::from(r.tree.max_depth)),
+                tree(r.tree.references),
+                r.nts_per_ray,
+                r.nit_per_ray,
+                r.bytes_per_primitive,
+            );
+        }
+        let _ = writeln!(s);
+        for n in &self.notes {
+            let _ = writeln!(s, "- {n}");
+        }
+        if let Some(peers) = &self.peers {
+            let _ = writeln!(s);
+            s.push_str(&peers.markdown(&self.machine, None));
+        }
+        s
+    }
+
+    /// Table 2 in the paper's layout (ours, the paper's, the speed-up) under a heading and the
+    /// line saying where and when it was measured: the README's results block.
+    pub fn table2_markdown(&self) -> String {
         let mut s = String::new();
         let m = &self.machine;
         let any = self.records.first();
@@ -302,69 +372,6 @@ impl Report {
                 s,
                 "Scenes or settings that differ from the paper's are shown without its figures."
             );
-        }
-        let _ = writeln!(s);
-        let _ = writeln!(
-            s,
-            "| scene | accel | build s (min–max) | render s (min–max) | rays primary / shadow / reflection | Mrays/s | nodes | leaves | depth | references | N_TS/ray | N_IT/ray | bytes/prim |"
-        );
-        let _ = writeln!(
-            s,
-            "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-        );
-        for r in &self.records {
-            let spread = |x: &Spread| {
-                format!(
-                    "{} ({}–{})",
-                    short_secs(x.median),
-                    short_secs(x.min),
-                    short_secs(x.max)
-                )
-            };
-            let tree = |v: u64| {
-                if r.accel == "none" {
-                    "–".to_string()
-                } else {
-                    v.to_string()
-                }
-            };
-            let rays = if r.estimated {
-                format!(
-                    "{} / {} / {} (in {} rows)",
-                    r.rays.primary, r.rays.shadow, r.rays.reflection, r.sampled_rows
-                )
-            } else {
-                format!(
-                    "{} / {} / {}",
-                    r.rays.primary, r.rays.shadow, r.rays.reflection
-                )
-            };
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} | {}{} | {} | {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.1} |",
-                r.scene,
-                r.accel,
-                spread(&r.build_s),
-                spread(&r.render_s),
-                if r.estimated { " est." } else { "" },
-                rays,
-                sig3(r.mrays_per_s),
-                tree(r.tree.nodes),
-                tree(r.tree.leaves),
-                tree(u64::from(r.tree.max_depth)),
-                tree(r.tree.references),
-                r.nts_per_ray,
-                r.nit_per_ray,
-                r.bytes_per_primitive,
-            );
-        }
-        let _ = writeln!(s);
-        for n in &self.notes {
-            let _ = writeln!(s, "- {n}");
-        }
-        if let Some(peers) = &self.peers {
-            let _ = writeln!(s);
-            s.push_str(&peers.markdown(&self.machine, None));
         }
         s
     }
