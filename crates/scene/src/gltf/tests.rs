@@ -2,6 +2,7 @@
 //! camera, lights, external, data-URI and GLB buffers, refused URIs, errors naming the element,
 //! material mapping, and no-panic property tests.
 
+use super::document::{CHUNK_BIN, CHUNK_JSON};
 use super::*;
 use glam::DVec3;
 use proptest::prelude::*;
