@@ -3,7 +3,8 @@
 //! never panics.
 
 use super::*;
-use glam::DVec3;
+use crate::{Light, Material, Mesh, SphereDesc};
+use glam::{DVec3, Vec3};
 use proptest::prelude::*;
 use std::path::PathBuf;
 
