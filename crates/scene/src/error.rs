@@ -1,3 +1,7 @@
+//! The loaders' one error type, [`LoadError`]: what went wrong, in which file, and where in it
+//! (the line of a parse error, the element of a bad OBJ vertex or face or glTF node, mesh,
+//! primitive, accessor or buffer), so that the CLI can report it as it is.
+
 use std::path::PathBuf;
 
 /// Why a scene could not be loaded. Every variant names the file; parse errors name the line,
