@@ -1,3 +1,6 @@
+//! The generators against their formulas and check values: Table 1's counts, sane and
+//! deterministic scenes that survive an NFF round trip.
+
 use super::*;
 use glam::DVec3;
 
