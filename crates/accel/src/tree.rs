@@ -190,6 +190,15 @@ impl Tree {
         })
     }
 
+    /// The SAH cost of this tree weighed with `c_t` and `c_i`: the paper's cost of a voxel
+    /// (eq. 1, `K = C_T + P C_I N`, with the hit probability `P` the surface-area ratio
+    /// `S(n)/S(root)`) summed over the tree, `sum_inner C_T S(n)/S(root) + sum_leaf C_I N
+    /// S(n)/S(root)`. [`Tree::stats`] reports it at the constants the tree was built with;
+    /// this one puts trees built with different constants on one scale.
+    pub fn sah_cost_at(&self, c_t: f64, c_i: f64) -> f64 {
+        self.measure(c_t, c_i).sah_cost
+    }
+
     pub fn nodes(&self) -> &[Node] {
         &self.nodes
     }

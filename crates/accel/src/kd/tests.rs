@@ -249,3 +249,32 @@ fn binned_builds_a_tree_close_to_the_exact_one() {
     );
     assert!(binned.nodes > 1000);
 }
+
+#[test]
+fn sah_cost_at_the_build_constants_is_the_stats_cost() {
+    let tris: Vec<Triangle> = (0..200)
+        .map(|i| {
+            let p = Vec3::new(
+                (i % 7) as Real,
+                (i % 11) as Real * 0.5,
+                (i % 13) as Real * 0.25,
+            );
+            Triangle::new(p, p + Vec3::X * 0.3, p + Vec3::Y * 0.3)
+        })
+        .collect();
+    let params = KdParams {
+        c_t: 10.0,
+        c_i: 30.0,
+        ..KdParams::default()
+    };
+    let kd = KdTree::build(&tris, &params);
+    let tree = kd.tree();
+    assert!(tree.nodes().len() > 1);
+    let cost = tree.sah_cost_at(params.c_t.into(), params.c_i.into());
+    assert_eq!(cost, tree.stats().sah_cost);
+    // Other constants weigh the same tree differently.
+    assert!(tree.sah_cost_at(1.0, 1.0) < cost);
+    // A single leaf of N primitives costs C_I N.
+    let one = KdTree::build(&tris[..1], &KdParams::default());
+    assert_eq!(one.tree().sah_cost_at(15.0, 20.0), 20.0);
+}
