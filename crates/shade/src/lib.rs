@@ -10,7 +10,8 @@
 //! - [`Film`] and [`render`]: a linear RGB `f32` image rendered in parallel over tiles (2x2
 //!   pixel blocks as ray packets), with [`RenderStats`] (rays and hits by kind), progress
 //!   reports and cancellation through [`Control`]; [`count_work`], a separate pass that traces
-//!   ray by ray and also counts the accelerator's traversal steps and intersection tests.
+//!   ray by ray and also counts the accelerator's traversal steps and intersection tests;
+//!   [`render_rows`], the same pixels for a few rows of the image.
 //!
 //! The world, camera, integrator and renderer exist in single precision ([`single`],
 //! re-exported at the crate root) and in double precision ([`double`]), compiled from the
@@ -84,7 +85,8 @@ pub mod double;
 pub mod single;
 
 pub use single::{
-    count_work, render, Camera, PointLight, SurfacePoint, Whitted, World, FRAMING_FOV_Y_DEG,
+    count_work, render, render_rows, Camera, PointLight, SurfacePoint, Whitted, World,
+    FRAMING_FOV_Y_DEG,
 };
 
 #[cfg(test)]

@@ -7,7 +7,7 @@
 //! each). The trait offers what those layers call, nothing more: geometry stays behind the
 //! associated types, and the results (films, statistics, figures) are the same types in both.
 
-use crate::{CameraError, Cancelled, Control, Rendered, Settings, WorldError};
+use crate::{CameraError, Cancelled, Color, Control, Rendered, Settings, WorldError};
 use accel::{AccelKind, AccelParams, TreeStats};
 
 /// Single precision: [`crate::single`] and `accel::single` (8-byte tree nodes; the default).
@@ -88,6 +88,19 @@ pub trait Precision: Copy + Default + Send + Sync + std::fmt::Debug + 'static {
         control: Control<'_>,
     ) -> Result<Rendered, Cancelled>;
 
+    /// [`crate::render_rows`]: [`Precision::render`]'s pixels of the image rows `rows` only,
+    /// for timing and checking a sample of rows where a full render takes too long.
+    fn render_rows(
+        world: &Self::World,
+        accel: &Self::Accel,
+        camera: &Self::Camera,
+        settings: &Settings,
+        rows: &[u32],
+    ) -> Vec<Color>;
+
+    /// `Camera::width` and `Camera::height`: the image size of `camera`.
+    fn camera_size(camera: &Self::Camera) -> (u32, u32);
+
     /// The counts and memory figures of `world`.
     fn world_figures(world: &Self::World) -> WorldFigures;
 
@@ -100,4 +113,9 @@ pub trait Precision: Copy + Default + Send + Sync + std::fmt::Debug + 'static {
 
     /// The structure figures of the accelerator's tree (`Tree::stats`); `None` for brute force.
     fn tree_stats(accel: &Self::Accel) -> Option<TreeStats>;
+
+    /// `Tree::sah_cost_at`: the SAH cost of the accelerator's tree weighed with `c_t` and
+    /// `c_i` instead of its build's constants, to compare trees built with different ones on
+    /// one scale; `None` for brute force.
+    fn tree_sah_cost(accel: &Self::Accel, c_t: f64, c_i: f64) -> Option<f64>;
 }

@@ -5,7 +5,7 @@ use super::acc::Accel;
 use super::geo::{Real, Vec3};
 use super::{Camera, World};
 use crate::{
-    CameraError, Cancelled, Control, Precision, Rendered, Settings, WorldError, WorldFigures,
+    CameraError, Cancelled, Color, Control, Precision, Rendered, Settings, WorldError, WorldFigures,
 };
 use accel::{AccelKind, AccelParams, TreeStats};
 
@@ -59,6 +59,20 @@ impl Precision for super::Marker {
         super::count_work(world, accel, camera, settings, control)
     }
 
+    fn render_rows(
+        world: &World,
+        accel: &Accel,
+        camera: &Camera,
+        settings: &Settings,
+        rows: &[u32],
+    ) -> Vec<Color> {
+        super::render_rows(world, accel, camera, settings, rows)
+    }
+
+    fn camera_size(camera: &Camera) -> (u32, u32) {
+        (camera.width(), camera.height())
+    }
+
     fn world_figures(world: &World) -> WorldFigures {
         WorldFigures {
             triangles: world.triangle_count(),
@@ -79,5 +93,9 @@ impl Precision for super::Marker {
 
     fn tree_stats(accel: &Accel) -> Option<TreeStats> {
         accel.tree().map(|t| t.stats())
+    }
+
+    fn tree_sah_cost(accel: &Accel, c_t: f64, c_i: f64) -> Option<f64> {
+        accel.tree().map(|t| t.sah_cost_at(c_t, c_i))
     }
 }

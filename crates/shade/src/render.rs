@@ -1,4 +1,4 @@
-//! The parallel tile renderer.
+//! The parallel tile renderer, and the row renderer that traces a sample of its rows.
 
 use super::acc::{Accel, NoCount, RayCounts, LANES};
 use super::geo::{Real, LANES_ARE_SIMD};
@@ -44,6 +44,40 @@ pub fn count_work(
     control: Control<'_>,
 ) -> Result<Rendered, Cancelled> {
     render_with::<RayCounts>(world, accel, camera, settings, control)
+}
+
+/// The pixels of the image rows `rows` (in that order, each row left to right), traced with
+/// the integrator [`render`] uses, ray by ray.
+///
+/// For measuring part of an image (a sample of rows) where a full render would take too long:
+/// the colours are [`render`]'s for those pixels, bit for bit. Rows are split into runs of 16
+/// pixels traced in parallel on the current rayon pool. `accel` must have been built over
+/// `world`, and every row must be below `camera`'s height.
+pub fn render_rows(
+    world: &World,
+    accel: &Accel,
+    camera: &Camera,
+    settings: &Settings,
+    rows: &[u32],
+) -> Vec<Vec3> {
+    let tracer = Whitted::new(world, accel, settings);
+    let samples: Vec<(Real, Real)> = sample_offsets(settings.spp)
+        .into_iter()
+        .map(|(dx, dy)| (dx as Real, dy as Real))
+        .collect();
+    let samples = &samples;
+    let w = camera.width();
+    let per_row: Vec<Vec<Vec3>> = rows
+        .par_iter()
+        .flat_map_iter(|&y| (0..w).step_by(16).map(move |x0| (y, x0)))
+        .map(|(y, x0)| {
+            let mut tally = Tally::<NoCount>::default();
+            (x0..(x0 + 16).min(w))
+                .map(|x| tracer.pixel(camera, x, y, samples, &mut tally))
+                .collect()
+        })
+        .collect();
+    per_row.into_iter().flatten().collect()
 }
 
 fn render_with<C: WorkCounter + Send>(
