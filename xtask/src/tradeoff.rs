@@ -23,20 +23,18 @@
 //! x precision x accelerator -> max error and pixels differing by more than 1/255 (sRGB) from
 //! the f64 image of the unmoved scene.
 //!
-//! Each precision's builds and renders are in `tradeoff/precision.rs`, compiled once per
-//! precision (`tradeoff/single.rs`, `tradeoff/double.rs`).
+//! The builds and renders are in `tradeoff/precision.rs`, generic over `shade::Precision`.
 //!
 //! Output: Markdown on stdout and in `target/bench/tradeoff.md`, the records in
 //! `tradeoff.json`, and `tradeoff.png`, render time against RMSE with each scene's Pareto front
 //! (`tradeoff-quick.*` with `--quick`).
 
 mod config;
-mod double;
 mod measure;
 mod metrics;
 mod plot;
+mod precision;
 mod report;
-mod single;
 mod sweep;
 
 #[cfg(test)]

@@ -3,29 +3,30 @@
 //! the extremes report and the scale/offset table.
 
 use super::config::{Args, FULL_SIZE, QUICK_BALLS, QUICK_SIZE, QUICK_TREE};
+use super::metrics;
+use super::precision::{image, render_setting as render_in, Prepared};
 use super::report::{ExtremeRecord, Record, Report, ScaleRecord};
 use super::sweep::*;
-use super::{double, metrics, single};
 use anyhow::{anyhow, bail, ensure, Result};
 use sahara::accel::AccelKind;
 use sahara::fixtures::{extreme, scaled};
 use sahara::geometry::Vec3;
 use sahara::scene::Scene;
-use sahara::shade::{self, Settings};
+use sahara::shade::{self, Settings, F32, F64};
 use sahara::spd;
 use std::time::Instant;
 
 /// A scene ready to render in both precisions.
 pub struct SceneCase {
     pub name: String,
-    pub single: single::Prepared,
-    pub double: double::Prepared,
+    pub single: Prepared<F32>,
+    pub double: Prepared<F64>,
 }
 
 impl SceneCase {
     pub(crate) fn new(name: String, scene: Scene, size: u32) -> Result<SceneCase> {
-        let single = single::Prepared::new(&name, &scene, size, size)?;
-        let double = double::Prepared::new(&name, &scene, size, size)?;
+        let single = Prepared::new(&name, &scene, size, size)?;
+        let double = Prepared::new(&name, &scene, size, size)?;
         Ok(SceneCase {
             name,
             single,
@@ -51,12 +52,8 @@ pub fn render_setting(case: &SceneCase, s: &Setting, repeats: u32) -> Result<Mea
     };
     let sah = (SAH_C_T, SAH_C_I);
     match s.precision {
-        Precision::Single => {
-            single::render_setting(&case.single, &case.name, s, &settings, repeats, sah)
-        }
-        Precision::Double => {
-            double::render_setting(&case.double, &case.name, s, &settings, repeats, sah)
-        }
+        Precision::Single => render_in(&case.single, &case.name, s, &settings, repeats, sah),
+        Precision::Double => render_in(&case.double, &case.name, s, &settings, repeats, sah),
     }
 }
 
@@ -268,14 +265,14 @@ pub(crate) fn measure_extremes(size: u32, mesh_triangles: u32) -> Result<Vec<Ext
             films.push((
                 Precision::Single,
                 kind,
-                single::image(&w32, &case.camera, kind).map_err(err)?,
+                image::<F32>(&w32, &case.camera, kind).map_err(err)?,
             ));
         }
         for kind in KINDS {
             films.push((
                 Precision::Double,
                 kind,
-                double::image(&w64, &camera64, kind).map_err(err)?,
+                image::<F64>(&w64, &camera64, kind).map_err(err)?,
             ));
         }
         // The f64 brute-force image: the reference of both precisions.
@@ -307,21 +304,21 @@ pub(crate) fn measure_scales() -> Result<Vec<ScaleRecord>> {
     let (w, h) = (scaled::WIDTH, scaled::HEIGHT);
     let base = scaled::example();
     let reference = {
-        let p = double::Prepared::new("example", &base, w, h)?;
-        double::image(&p.world, &p.camera, AccelKind::None)?
+        let p = Prepared::<F64>::new("example", &base, w, h)?;
+        image::<F64>(&p.world, &p.camera, AccelKind::None)?
     };
     let mut out = Vec::new();
     for placement in scaled::placements() {
         let scene = scaled::scene(&placement);
         let name = &placement.name;
-        let single = single::Prepared::new(name, &scene, w, h)?;
-        let double = double::Prepared::new(name, &scene, w, h)?;
+        let single = Prepared::<F32>::new(name, &scene, w, h)?;
+        let double = Prepared::<F64>::new(name, &scene, w, h)?;
         for precision in [Precision::Single, Precision::Double] {
             let mut none: Option<Vec<Vec3>> = None;
             for kind in KINDS {
                 let image = match precision {
-                    Precision::Single => single::image(&single.world, &single.camera, kind),
-                    Precision::Double => double::image(&double.world, &double.camera, kind),
+                    Precision::Single => image::<F32>(&single.world, &single.camera, kind),
+                    Precision::Double => image::<F64>(&double.world, &double.camera, kind),
                 }
                 .map_err(|e| anyhow!("{name}: {e}"))?;
                 let d = scaled::diff(&image, &reference, base.background);

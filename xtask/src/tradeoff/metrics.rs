@@ -95,8 +95,6 @@ pub fn pareto_front(points: &[(f64, f64)]) -> Vec<bool> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::tradeoff::single::sah_cost;
-    use sahara::accel::{Accel, AccelKind, AccelParams, KdParams};
 
     #[test]
     fn rmse_and_max_error_by_hand() {
@@ -156,34 +154,5 @@ mod tests {
         // (3, 3) is beaten by (2, 3), (2, 6) by (1, 5); both (4, 0) stay.
         assert_eq!(pareto_front(&p), vec![true, true, false, true, false, true]);
         assert_eq!(pareto_front(&[]), Vec::<bool>::new());
-    }
-
-    #[test]
-    fn sah_cost_matches_the_trees_own_figure() {
-        let tris = sahara::fixtures::random_triangles(2000, 3);
-        for params in [
-            KdParams::default(),
-            KdParams {
-                c_t: 40.0,
-                c_i: 10.0,
-                ..KdParams::default()
-            },
-        ] {
-            let a = Accel::build_with(
-                AccelKind::Kd,
-                tris.as_slice(),
-                &AccelParams {
-                    kd: params,
-                    ..AccelParams::default()
-                },
-            );
-            let tree = a.tree().unwrap();
-            let own = tree.stats().sah_cost;
-            let here = sah_cost(tree, params.c_t.into(), params.c_i.into());
-            assert!((own - here).abs() <= 1e-9 * own, "{own} {here}");
-        }
-        // A single leaf of N primitives costs C_I N.
-        let one = Accel::build(AccelKind::Kd, &tris[..1]);
-        assert_eq!(sah_cost(one.tree().unwrap(), 15.0, 20.0), 20.0);
     }
 }
