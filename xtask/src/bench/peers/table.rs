@@ -213,6 +213,18 @@ fn cell(x: f64) -> String {
     }
 }
 
+/// The scene column of a table row: the scene's name (and a space) on the first of its rows,
+/// empty on the rows after it; `last` is the scene of the row before.
+fn first_of_scene<'a>(scene: &'a str, last: &mut &'a str) -> String {
+    let cell = if scene == *last {
+        String::new()
+    } else {
+        format!("{scene} ")
+    };
+    *last = scene;
+    cell
+}
+
 fn label_of(key: &str) -> &str {
     match Renderer::from_key(key) {
         Some(r) => r.label(),
@@ -255,12 +267,7 @@ impl PeerReport {
         let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|---:|");
         let mut last = "";
         for r in &self.records {
-            let scene = if r.scene == last {
-                String::new()
-            } else {
-                format!("{} ", r.scene)
-            };
-            last = &r.scene;
+            let scene = first_of_scene(&r.scene, &mut last);
             let _ = writeln!(
                 s,
                 "| {scene}| {} | {} | {} | {} | {} | {} | {} | {} M |",
@@ -284,12 +291,7 @@ impl PeerReport {
             let _ = writeln!(s, "|---|---|---:|---:|---:|---:|");
             let mut last = "";
             for r in &self.ratios {
-                let scene = if r.scene == last {
-                    String::new()
-                } else {
-                    format!("{} ", r.scene)
-                };
-                last = &r.scene;
+                let scene = first_of_scene(&r.scene, &mut last);
                 let _ = writeln!(
                     s,
                     "| {scene}| {} / {} | {} | {} | {} | {} |",
