@@ -123,6 +123,8 @@ JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 JobCompType=jobcomp/none
 SchedulerType=sched/backfill
+# Schedule a batch job as soon as a CPU frees (the default lets it wait up to 3 s, per tile).
+SchedulerParameters=batch_sched_delay=0
 ReturnToService=2
 # A finished job's record stays this long (s) for scontrol show job, which render-farm.sh reads.
 MinJobAge=3600
