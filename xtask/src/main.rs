@@ -6,6 +6,7 @@
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod exr_pixels;
 mod scaling;
 mod scenes;
 mod tradeoff;
@@ -32,6 +33,9 @@ enum Command {
     /// Sweeps the speed/accuracy knobs and reports time against image error, plus the extremes
     /// report; writes target/bench/tradeoff.{md,json,png}; `--quick` runs it small.
     Tradeoff(tradeoff::Args),
+    /// Writes an OpenEXR file's windows, channels and sample bits to standard output as one
+    /// canonical stream, for `cmp` and `sha256sum` (the render farm's identity checks).
+    ExrPixels(exr_pixels::Args),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -40,5 +44,6 @@ fn main() -> anyhow::Result<()> {
         Command::Scenes(args) => scenes::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Tradeoff(args) => tradeoff::run(&args),
+        Command::ExrPixels(args) => exr_pixels::run(&args),
     }
 }
