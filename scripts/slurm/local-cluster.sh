@@ -188,6 +188,8 @@ cmd_start() {
     chmod 700 "$DIR"/munge/{etc,lib,log}
     chmod 755 "$DIR/munge" "$DIR/munge/run"
     chmod 400 "$DIR/munge/etc/munge.key"
+    setpriv --reuid=munge --regid=munge --init-groups -- test -r "$DIR/munge/etc/munge.key" ||
+        die "the munge user cannot reach $DIR/munge: let it search every folder above (chmod o+x)"
     write_conf
     export SLURM_CONF="$CONF"
 
