@@ -5,7 +5,7 @@
 #
 # Task I of the array (sbatch --array=0-(F*N-1)) renders tile I%N of frame I/N:
 #   render SCENE [--frames F --orbit DEG --frame I/N] --tiles N --tile I%N \
-#          --threads $SLURM_CPUS_PER_TASK -o WORK/[KKKK/]tile-(I%N).exr RENDER_OPTIONS
+#          --threads $SLURM_CPUS_PER_TASK -o WORK/[f%04d-]tile-(I%N).exr RENDER_OPTIONS
 # and one assembly job, submitted with --dependency=afterok:ARRAY --kill-on-invalid-dep=yes so
 # that it is cancelled rather than left pending when a tile fails, runs `render assemble` for
 # each frame. The script then polls `scontrol show job` (bounded by --timeout) until every job
@@ -149,26 +149,26 @@ command -v sbatch >/dev/null || fail "sbatch not found: is this a Slurm submit h
 
 # The frames: their image paths and their tiles' folders.
 nframes=${frames:-1}
-images=() tile_dirs=()
+images=() tile_prefix=()
 for ((k = 0; k < nframes; k++)); do
     if [[ -n $frames ]]; then
         name=$(basename "$out")
         # shellcheck disable=SC2059 # the pattern is the user's, checked above to be one %d.
         printf -v name "$name" "$k"
         images+=("$(dirname "$out")/$name")
-        printf -v dir '%s/%04d' "$workdir" "$k"
+        printf -v prefix '%s/f%04d-' "$workdir" "$k"
     else
         images+=("$out")
-        dir=$workdir
+        prefix=$workdir/
     fi
-    tile_dirs+=("$dir")
+    tile_prefix+=("$prefix")
 done
 ntasks=$((nframes * tiles))
 
 # A fresh work folder: no tile or log of an earlier run may be taken for this one's.
-rm -rf "$workdir/log" "$workdir"/[0-9][0-9][0-9][0-9]
-rm -f "$workdir"/tile-*.exr "$workdir"/tile-*.json
-mkdir -p "$workdir/log" "${tile_dirs[@]}"
+rm -rf "$workdir/log"
+rm -f "$workdir"/tile-*.exr "$workdir"/tile-*.json "$workdir"/f[0-9]*-tile-*.{exr,json}
+mkdir -p "$workdir/log"
 
 q() { printf '%q' "$1"; }
 # Each argument quoted for the shell, each after a space (nothing for none).
@@ -186,7 +186,8 @@ qargs() {
     echo 't=$SLURM_ARRAY_TASK_ID'
     echo "frame=\$((t / $tiles)) tile=\$((t % $tiles))"
     if [[ -n $frames ]]; then
-        echo "printf -v tile_out '%s/%04d/tile-%d.exr' $(q "$workdir") \$frame \$tile"
+        # render puts the frame's number in place of %04d.
+        echo "tile_out=$(q "$workdir")/f%04d-tile-\$tile.exr"
         seq=(--frames "$frames" --orbit "$orbit")
         seq_frame='--frame "$frame" '
     else
@@ -210,7 +211,7 @@ qargs() {
         ((stats)) && stats_arg=" --stats $(q "${images[k]%.*}.json")"
         printf '%q assemble -o %q%s' "$render" "${images[k]}" "$stats_arg"
         for ((i = 0; i < tiles; i++)); do
-            printf ' %q' "${tile_dirs[k]}/tile-$i.exr"
+            printf ' %q' "${tile_prefix[k]}tile-$i.exr"
         done
         echo
     done
