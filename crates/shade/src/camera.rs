@@ -101,6 +101,17 @@ impl Camera {
     /// sphere of `bounds` fits the narrower of the two fields of view. An empty box frames the
     /// unit cube.
     pub fn framing(bounds: &Aabb, width: u32, height: u32) -> Result<Camera, CameraError> {
+        Camera::from_scene(&Camera::framing_view(bounds, width, height)?, width, height)
+    }
+
+    /// The look-at view [`Camera::framing`] builds its camera from (`from`, `at`, `up`, field
+    /// of view; `hither` 0), in f64 as a scene file gives one: what a frame sequence orbits
+    /// when the scene has no camera.
+    pub fn framing_view(
+        bounds: &Aabb,
+        width: u32,
+        height: u32,
+    ) -> Result<scene::Camera, CameraError> {
         if width == 0 || height == 0 {
             return Err(CameraError::ImageSize { width, height });
         }
@@ -121,15 +132,36 @@ impl Camera {
         let half = th.min(th * aspect).atan();
         let dist = radius / half.sin();
         let dir = glam::DVec3::new(0.0, 0.5, 1.0).normalize();
-        let from = geo::vec3_from_f64(center + dir * dist);
-        let at = geo::vec3_from_f64(center);
-        if !from.is_finite() || from == at {
+        let from = center + dir * dist;
+        // The camera is built in this precision: it must be representable there.
+        let (from_here, at_here) = (geo::vec3_from_f64(from), geo::vec3_from_f64(center));
+        if !from_here.is_finite() || from_here == at_here {
             return Err(CameraError::Unframable {
                 min: vec3_to_f64(b.min),
                 max: vec3_to_f64(b.max),
             });
         }
-        Camera::look_at(from, at, Vec3::Y, FRAMING_FOV_Y_DEG, width, height)
+        Ok(scene::Camera {
+            from,
+            at: center,
+            up: glam::DVec3::Y,
+            fov_y_deg: f64::from(FRAMING_FOV_Y_DEG),
+            hither: 0.0,
+        })
+    }
+
+    /// The view of [`Camera::for_scene`]: the scene's camera, or [`Camera::framing_view`] of
+    /// `bounds` when it has none.
+    pub fn view_for_scene(
+        camera: Option<&scene::Camera>,
+        bounds: &Aabb,
+        width: u32,
+        height: u32,
+    ) -> Result<scene::Camera, CameraError> {
+        match camera {
+            Some(c) => Ok(*c),
+            None => Camera::framing_view(bounds, width, height),
+        }
     }
 
     /// The scene's camera, or [`Camera::framing`] of `bounds` when it has none.

@@ -44,8 +44,84 @@ impl Settings {
 
     /// Number of tiles of a `width x height` image (what the progress callback counts up to).
     pub fn tile_count(&self, width: u32, height: u32) -> usize {
+        self.window_tile_count(&Window::full(width, height))
+    }
+
+    /// Number of tiles a render of `window` traces (what the progress callback of
+    /// [`render_window`](crate::render_window) counts up to): the image's tiles, on the grid
+    /// from the image's corner, that the window overlaps. 0 for an empty window.
+    pub fn window_tile_count(&self, window: &Window) -> usize {
+        if window.is_empty() {
+            return 0;
+        }
         let t = self.tile();
-        width.div_ceil(t) as usize * height.div_ceil(t) as usize
+        let across = |lo: u32, hi: u32| ((hi - 1) / t - lo / t + 1) as usize;
+        across(window.x0, window.x1) * across(window.y0, window.y1)
+    }
+}
+
+/// A rectangle of an image's pixels: columns `x0..x1` and rows `y0..y1`, half-open, row 0 at
+/// the top (pbrt-v4's pixel bounds). What [`render_window`](crate::render_window) renders: a
+/// crop of the image, or one tile of a frame split over several machines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Window {
+    pub x0: u32,
+    pub x1: u32,
+    pub y0: u32,
+    pub y1: u32,
+}
+
+impl Window {
+    /// The whole of a `width x height` image.
+    pub fn full(width: u32, height: u32) -> Window {
+        Window {
+            x0: 0,
+            x1: width,
+            y0: 0,
+            y1: height,
+        }
+    }
+
+    /// Columns in the window (0 when empty).
+    pub fn width(&self) -> u32 {
+        self.x1.saturating_sub(self.x0)
+    }
+
+    /// Rows in the window (0 when empty).
+    pub fn height(&self) -> u32 {
+        self.y1.saturating_sub(self.y0)
+    }
+
+    /// True when the window holds no pixel.
+    pub fn is_empty(&self) -> bool {
+        self.width() == 0 || self.height() == 0
+    }
+
+    /// True when the window holds pixels and all of them lie in a `width x height` image.
+    pub fn fits(&self, width: u32, height: u32) -> bool {
+        !self.is_empty() && self.x1 <= width && self.y1 <= height
+    }
+
+    /// True when both windows hold pixel `(x, y)` for some pixel.
+    pub fn overlaps(&self, other: &Window) -> bool {
+        !self.intersection(other).is_empty()
+    }
+
+    /// The pixels in both windows (empty when none).
+    pub fn intersection(&self, other: &Window) -> Window {
+        Window {
+            x0: self.x0.max(other.x0),
+            x1: self.x1.min(other.x1),
+            y0: self.y0.max(other.y0),
+            y1: self.y1.min(other.y1),
+        }
+    }
+}
+
+impl std::fmt::Display for Window {
+    /// `x X0..X1, y Y0..Y1` (half-open ranges).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "x {}..{}, y {}..{}", self.x0, self.x1, self.y0, self.y1)
     }
 }
 
@@ -121,6 +197,16 @@ impl Film {
         }
     }
 
+    /// A film of the given pixels, row by row (an image read back or assembled from tiles);
+    /// `None` unless there are `width * height` of them.
+    pub fn from_pixels(width: u32, height: u32, pixels: Vec<Vec3>) -> Option<Film> {
+        (pixels.len() == width as usize * height as usize).then_some(Film {
+            width,
+            height,
+            pixels,
+        })
+    }
+
     pub fn width(&self) -> u32 {
         self.width
     }
@@ -144,7 +230,8 @@ impl Film {
     }
 }
 
-/// A finished render: the image and what it counted.
+/// A finished render: the image (of the window rendered: the whole image for
+/// [`render`](crate::render)) and what it counted.
 #[derive(Clone, Debug)]
 pub struct Rendered {
     pub film: Film,

@@ -4,13 +4,16 @@
 //! - [`World`]: a [`scene::Scene`] flattened for tracing (triangles, then spheres, as one
 //!   [`accel::PrimitiveSet`]) with compact per-primitive shading data;
 //! - [`Camera`]: pinhole pixel rays with the peers' conventions, or a framing of the scene's
-//!   bounds when the scene has no camera;
+//!   bounds when the scene has no camera; [`orbit`] turns a view about its look-at point, for
+//!   frame sequences;
 //! - [`Whitted`]: the integrator (hard shadows, Lambert + Phong, mirror reflection), matching
 //!   the peer renderers' shading term for term;
 //! - [`Film`] and [`render`]: a linear RGB `f32` image rendered in parallel over tiles (2x2
 //!   pixel blocks as ray packets), with [`RenderStats`] (rays and hits by kind), progress
 //!   reports and cancellation through [`Control`]; [`count_work`], a separate pass that traces
 //!   ray by ray and also counts the accelerator's traversal steps and intersection tests;
+//!   [`render_window`] and [`count_work_window`], the same of a [`Window`] of the image (a
+//!   crop, a tile of a frame split over machines: every pixel as the whole render has it);
 //!   [`render_rows`], the same pixels for a few rows of the image.
 //!
 //! The world, camera, integrator and renderer exist in single precision ([`single`],
@@ -52,14 +55,16 @@
 
 mod errors;
 mod film;
+mod orbit;
 mod precision;
 mod stats;
 
 pub use errors::{CameraError, WorldError};
 pub use film::{
-    sample_offsets, Cancelled, Control, Film, Rendered, Settings, DEFAULT_MAX_DEPTH,
+    sample_offsets, Cancelled, Control, Film, Rendered, Settings, Window, DEFAULT_MAX_DEPTH,
     DEFAULT_TILE_SIZE, MAX_SPP, MAX_TILE_SIZE,
 };
+pub use orbit::orbit;
 pub use precision::{Precision, WorldFigures, F32, F64};
 pub use stats::{ByKind, RenderStats, Tally, WorkCounter};
 
@@ -85,8 +90,8 @@ pub mod double;
 pub mod single;
 
 pub use single::{
-    count_work, render, render_rows, Camera, PointLight, SurfacePoint, Whitted, World,
-    FRAMING_FOV_Y_DEG,
+    count_work, count_work_window, render, render_rows, render_window, Camera, PointLight,
+    SurfacePoint, Whitted, World, FRAMING_FOV_Y_DEG,
 };
 
 #[cfg(test)]

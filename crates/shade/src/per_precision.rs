@@ -18,6 +18,6 @@ mod world;
 mod world_packet;
 
 pub use camera::{Camera, FRAMING_FOV_Y_DEG};
-pub use render::{count_work, render, render_rows};
+pub use render::{count_work, count_work_window, render, render_rows, render_window};
 pub use whitted::Whitted;
 pub use world::{PointLight, SurfacePoint, World};

@@ -7,7 +7,7 @@
 //! each). The trait offers what those layers call, nothing more: geometry stays behind the
 //! associated types, and the results (films, statistics, figures) are the same types in both.
 
-use crate::{CameraError, Cancelled, Color, Control, Rendered, Settings, WorldError};
+use crate::{CameraError, Cancelled, Color, Control, Rendered, Settings, Window, WorldError};
 use accel::{AccelKind, AccelParams, TreeStats};
 
 /// Single precision: [`crate::single`] and `accel::single` (8-byte tree nodes; the default).
@@ -61,6 +61,16 @@ pub trait Precision: Copy + Default + Send + Sync + std::fmt::Debug + 'static {
         height: u32,
     ) -> Result<Self::Camera, CameraError>;
 
+    /// `Camera::view_for_scene`: the look-at view [`Precision::camera`] builds its camera from
+    /// (the scene's camera, or the framing of `world`'s bounds), to be turned by
+    /// [`crate::orbit`] and given back to [`Precision::camera`].
+    fn view(
+        camera: Option<&scene::Camera>,
+        world: &Self::World,
+        width: u32,
+        height: u32,
+    ) -> Result<scene::Camera, CameraError>;
+
     /// Adds a white point light at `camera`'s origin to `world` (`World::add_light`), which
     /// rescales every light's intensity for the new count.
     fn add_light_at_camera(world: &mut Self::World, camera: &Self::Camera);
@@ -73,6 +83,26 @@ pub trait Precision: Copy + Default + Send + Sync + std::fmt::Debug + 'static {
         world: &Self::World,
         accel: &Self::Accel,
         camera: &Self::Camera,
+        settings: &Settings,
+        control: Control<'_>,
+    ) -> Result<Rendered, Cancelled>;
+
+    /// [`crate::render_window`]: [`Precision::render`]'s pixels of `window` alone, bit for bit.
+    fn render_window(
+        world: &Self::World,
+        accel: &Self::Accel,
+        camera: &Self::Camera,
+        window: &Window,
+        settings: &Settings,
+        control: Control<'_>,
+    ) -> Result<Rendered, Cancelled>;
+
+    /// [`crate::count_work_window`]: [`Precision::count_work`] of `window` alone.
+    fn count_work_window(
+        world: &Self::World,
+        accel: &Self::Accel,
+        camera: &Self::Camera,
+        window: &Window,
         settings: &Settings,
         control: Control<'_>,
     ) -> Result<Rendered, Cancelled>;

@@ -5,7 +5,8 @@ use super::acc::Accel;
 use super::geo::{Real, Vec3};
 use super::{Camera, World};
 use crate::{
-    CameraError, Cancelled, Color, Control, Precision, Rendered, Settings, WorldError, WorldFigures,
+    CameraError, Cancelled, Color, Control, Precision, Rendered, Settings, Window, WorldError,
+    WorldFigures,
 };
 use accel::{AccelKind, AccelParams, TreeStats};
 
@@ -29,6 +30,15 @@ impl Precision for super::Marker {
         Camera::for_scene(camera, &world.bounding_box(), width, height)
     }
 
+    fn view(
+        camera: Option<&scene::Camera>,
+        world: &World,
+        width: u32,
+        height: u32,
+    ) -> Result<scene::Camera, CameraError> {
+        Camera::view_for_scene(camera, &world.bounding_box(), width, height)
+    }
+
     fn add_light_at_camera(world: &mut World, camera: &Camera) {
         world.add_light(camera.origin(), None);
     }
@@ -46,6 +56,30 @@ impl Precision for super::Marker {
         control: Control<'_>,
     ) -> Result<Rendered, Cancelled> {
         super::render(world, accel, camera, settings, control)
+    }
+
+    #[inline]
+    fn render_window(
+        world: &World,
+        accel: &Accel,
+        camera: &Camera,
+        window: &Window,
+        settings: &Settings,
+        control: Control<'_>,
+    ) -> Result<Rendered, Cancelled> {
+        super::render_window(world, accel, camera, window, settings, control)
+    }
+
+    #[inline]
+    fn count_work_window(
+        world: &World,
+        accel: &Accel,
+        camera: &Camera,
+        window: &Window,
+        settings: &Settings,
+        control: Control<'_>,
+    ) -> Result<Rendered, Cancelled> {
+        super::count_work_window(world, accel, camera, window, settings, control)
     }
 
     #[inline]

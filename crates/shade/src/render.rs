@@ -1,10 +1,11 @@
-//! The parallel tile renderer, and the row renderer that traces a sample of its rows.
+//! The parallel tile renderer (of the whole image or of a pixel window of it), and the row
+//! renderer that traces a sample of its rows.
 
 use super::acc::{Accel, NoCount, RayCounts, LANES};
 use super::geo::{Real, LANES_ARE_SIMD};
 use super::{Camera, Whitted, World};
 use crate::stats::{RenderStats, Tally, WorkCounter};
-use crate::{sample_offsets, Cancelled, Control, Film, Rendered, Settings, MAX_TILE_SIZE};
+use crate::{sample_offsets, Cancelled, Control, Film, Rendered, Settings, Window, MAX_TILE_SIZE};
 use glam::Vec3;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -26,7 +27,28 @@ pub fn render(
     settings: &Settings,
     control: Control<'_>,
 ) -> Result<Rendered, Cancelled> {
-    render_with::<NoCount>(world, accel, camera, settings, control)
+    let full = Window::full(camera.width(), camera.height());
+    render_with::<NoCount>(world, accel, camera, &full, settings, control)
+}
+
+/// [`render`]'s pixels of `window` alone, into a film of the window's size (its pixel
+/// `(0, 0)` is the image's `(window.x0, window.y0)`): a crop, or one tile of a frame rendered
+/// on several machines.
+///
+/// Every pixel is the one [`render`] gives it, bit for bit, whatever the window and the
+/// thread count: the window is traced on the image's own tile grid (from the image's corner),
+/// clipped, with the same 2x2 packet blocks, and a pixel's colour depends on its rays alone.
+/// The statistics count the window's rays. Panics unless `window` is non-empty and inside
+/// `camera`'s image ([`Window::fits`]); callers check it first.
+pub fn render_window(
+    world: &World,
+    accel: &Accel,
+    camera: &Camera,
+    window: &Window,
+    settings: &Settings,
+    control: Control<'_>,
+) -> Result<Rendered, Cancelled> {
+    render_with::<NoCount>(world, accel, camera, window, settings, control)
 }
 
 /// The work-counting pass: [`render`]'s image, rays and hits, plus the accelerator's traversal
@@ -43,7 +65,22 @@ pub fn count_work(
     settings: &Settings,
     control: Control<'_>,
 ) -> Result<Rendered, Cancelled> {
-    render_with::<RayCounts>(world, accel, camera, settings, control)
+    let full = Window::full(camera.width(), camera.height());
+    render_with::<RayCounts>(world, accel, camera, &full, settings, control)
+}
+
+/// [`count_work`] of `window` alone, as [`render_window`] renders it: the window's pixels,
+/// rays, hits and accelerator work (per ray, so the counts of windows that split an image sum
+/// to the image's). Panics unless `window` fits `camera`'s image.
+pub fn count_work_window(
+    world: &World,
+    accel: &Accel,
+    camera: &Camera,
+    window: &Window,
+    settings: &Settings,
+    control: Control<'_>,
+) -> Result<Rendered, Cancelled> {
+    render_with::<RayCounts>(world, accel, camera, window, settings, control)
 }
 
 /// The pixels of the image rows `rows` (in that order, each row left to right), traced with
@@ -84,19 +121,27 @@ fn render_with<C: WorkCounter + Send>(
     world: &World,
     accel: &Accel,
     camera: &Camera,
+    window: &Window,
     settings: &Settings,
     control: Control<'_>,
 ) -> Result<Rendered, Cancelled> {
-    let (width, height) = (camera.width(), camera.height());
+    assert!(
+        window.fits(camera.width(), camera.height()),
+        "window {window} is empty or outside the {}x{} image",
+        camera.width(),
+        camera.height()
+    );
     let tile = settings.tile();
-    let tiles_x = width.div_ceil(tile);
-    let tile_count = settings.tile_count(width, height);
+    // The image's tiles the window overlaps, on the grid from the image's corner.
+    let (tx0, ty0) = (window.x0 / tile, window.y0 / tile);
+    let tiles_x = (window.x1 - 1) / tile - tx0 + 1;
+    let tile_count = settings.window_tile_count(window);
     let tracer = Whitted::new(world, accel, settings);
     let samples: Vec<(Real, Real)> = sample_offsets(settings.spp)
         .into_iter()
         .map(|(dx, dy)| (dx as Real, dy as Real))
         .collect();
-    let film = Mutex::new(Film::new(width, height));
+    let film = Mutex::new(Film::new(window.width(), window.height()));
     let done = AtomicUsize::new(0);
 
     let stats = (0..tile_count)
@@ -105,20 +150,29 @@ fn render_with<C: WorkCounter + Send>(
             if control.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
                 return Err(Cancelled);
             }
-            let x0 = (i as u32 % tiles_x) * tile;
-            let y0 = (i as u32 / tiles_x) * tile;
-            let x1 = (x0 + tile).min(width);
-            let y1 = (y0 + tile).min(height);
+            // The tile's corner on the image's grid, and the part of it inside the window.
+            let gx = (tx0 + i as u32 % tiles_x) * tile;
+            let gy = (ty0 + i as u32 / tiles_x) * tile;
+            let x0 = gx.max(window.x0);
+            let y0 = gy.max(window.y0);
+            let x1 = (gx + tile).min(window.x1);
+            let y1 = (gy + tile).min(window.y1);
             let tw = (x1 - x0) as usize;
             let mut buf = [Vec3::ZERO; (MAX_TILE_SIZE * MAX_TILE_SIZE) as usize];
             let mut tally = Tally::<C>::default();
             if !C::COUNTS && LANES_ARE_SIMD {
-                // Not counting work: 2x2 blocks of pixels as ray packets (same colours). Where
-                // the lanes are arrays (targets without SSE) packets lose to single rays: with
-                // f64 lanes as arrays, tree rendered in 0.80 s against 0.55 s ray by ray.
-                for y in (y0..y1).step_by(2) {
-                    for x in (x0..x1).step_by(2) {
-                        let inside = |l: u32| x + l % 2 < x1 && y + l / 2 < y1;
+                // Not counting work: 2x2 blocks of pixels as ray packets (same colours), the
+                // blocks of the whole image's tile (from its corner), their lanes outside the
+                // window inactive. Where the lanes are arrays (targets without SSE) packets
+                // lose to single rays: with f64 lanes as arrays, tree rendered in 0.80 s
+                // against 0.55 s ray by ray.
+                let (bx0, by0) = (gx + (x0 - gx) / 2 * 2, gy + (y0 - gy) / 2 * 2);
+                for y in (by0..y1).step_by(2) {
+                    for x in (bx0..x1).step_by(2) {
+                        let inside = |l: u32| {
+                            let (px, py) = (x + l % 2, y + l / 2);
+                            (x0..x1).contains(&px) && (y0..y1).contains(&py)
+                        };
                         let active = (0..LANES as u32)
                             .filter(|&l| inside(l))
                             .fold(0, |m, l| m | 1 << l);
@@ -143,7 +197,7 @@ fn render_with<C: WorkCounter + Send>(
                 let w = f.width as usize;
                 for y in y0..y1 {
                     let row = (y - y0) as usize * tw;
-                    let dst = y as usize * w + x0 as usize;
+                    let dst = (y - window.y0) as usize * w + (x0 - window.x0) as usize;
                     f.pixels[dst..dst + tw].copy_from_slice(&buf[row..row + tw]);
                 }
             }
