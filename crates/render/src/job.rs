@@ -1,12 +1,15 @@
 //! What a render job reports, the same in both precisions.
 
+use crate::frames::Frame;
 use crate::stats::MemorySection;
 use accel::{AccelKind, TreeStats};
 use shade::{Cancelled, Rendered};
 
-/// What a render job produced, in terms that do not depend on the precision.
+/// What a render job produced for one frame, in terms that do not depend on the precision.
 pub struct Outcome {
+    /// The pixels of the job's window.
     pub rendered: Rendered,
+    pub frame: Frame,
     pub build_seconds: f64,
     /// The time of [`shade::render`] alone (never of the counting pass).
     pub render_seconds: f64,
@@ -28,13 +31,15 @@ pub enum Stop {
     /// The scene does not fit the world or camera (bad input: exit status 2).
     Setup(anyhow::Error),
     Cancelled(Cancelled),
+    /// A frame's outputs could not be written (exit status 1).
+    Write(anyhow::Error),
 }
 
 /// The stages a job reports before it renders, for the progress display.
 pub trait Stages {
     /// The accelerator build begins.
     fn building(&self, kind: AccelKind);
-    /// The build is done; the render (`tiles` tiles) begins.
+    /// The build (or the previous frame) is done; a frame's render begins.
     fn rendering(&self);
     /// The render is done; the work-counting pass (as many tiles again) begins.
     fn counting(&self);

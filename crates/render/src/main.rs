@@ -3,7 +3,10 @@
 //! `render SCENE.{nff,obj,gltf,glb} [-o OUT.png|OUT.exr] [--accel KIND] [--width W]
 //! [--height H] [--camera FROM,AT,UP,FOV] [--light X,Y,Z[,R,G,B]]... [--allow-outside-uris]
 //! [--precision f32|f64] [--spp N] [--depth D] [--ambient K] [--threads N] [--linear-png]
-//! [--stats FILE.json] [--quiet]`
+//! [--stats FILE.json] [--quiet] [--crop X0,X1,Y0,Y1 | --pixel-bounds X0,X1,Y0,Y1 | --tiles N
+//! --tile I] [--frames N --orbit DEGREES [--frame K]]`, and
+//! `render assemble -o OUT.exr|OUT.png [--stats OUT.json] [--linear-png] TILE.exr...`
+//! ([`assemble`]), which puts the tiles of a frame rendered on several machines back together.
 //!
 //! Exit status: 0 on success; 2 for bad arguments and for scenes that cannot be loaded (one
 //! line on stderr naming the file, the line or element and what was expected; no image is
@@ -14,270 +17,32 @@
 //! ([`atomic::AtomicFile`]): both are written to temporary files first, then renamed over the
 //! targets.
 
+mod assemble;
 mod atomic;
+mod cli;
+mod crop;
+mod frames;
 mod interrupt;
 mod job;
 mod output;
 mod pipeline;
 mod stats;
 
-use accel::{AccelKind, AccelParams, BspParams, KdParams, TreeStats};
+use accel::{AccelKind, TreeStats};
 use anyhow::{anyhow, Context};
 use atomic::AtomicFile;
-use clap::{Parser, ValueEnum};
-use glam::{DVec3, Vec3};
+use clap::Parser;
+use cli::{image_size, precision_name, Args, Precision};
+use frames::Pattern;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use job::{Outcome, Stages, Stop};
-use output::Format;
-use shade::{Control, Settings};
-use stats::{AccelSection, RenderSection, SceneSection, StatsFile};
+use output::{Format, Placement};
+use shade::{Control, Settings, Window};
+use stats::{AccelSection, RenderSection, SceneSection, StatsFile, WindowSection};
 use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
+use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
-
-/// The accelerator used when `--accel` is not given (parsed by `AccelKind::from_str`).
-const DEFAULT_ACCEL: &str = "kd";
-/// Image size when neither the command line nor the scene gives one.
-const DEFAULT_SIZE: (u32, u32) = (1024, 1024);
-/// The largest image edge accepted.
-const MAX_SIZE: u32 = 16384;
-/// The most pixels accepted in all (2^27, e.g. 16384x8192: a 1.5 GiB film of linear RGB
-/// floats, plus the 8-bit copy being encoded).
-const MAX_PIXELS: u64 = 1 << 27;
-/// The largest `--depth`: mirror bounces recurse on the stack.
-const MAX_DEPTH: u32 = 64;
-
-/// The precision of geometry, trees and intersection (`--precision`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum Precision {
-    /// Single precision (f32): the default; smaller and faster.
-    F32,
-    /// Double precision (f64): for scenes far from the origin or at extreme scales.
-    F64,
-}
-
-/// Render a scene with sahara's Whitted ray tracer.
-#[derive(Debug, Parser)]
-#[command(name = "render", version, about)]
-struct Args {
-    /// Scene file: .nff, .obj (+ its .mtl), .gltf or .glb.
-    scene: PathBuf,
-    /// Output image: .png (8-bit sRGB) or .exr (linear 32-bit float).
-    #[arg(short, long, default_value = "out.png")]
-    output: PathBuf,
-    /// Acceleration structure: "none" (brute force) or a tree of the accel crate (an unknown
-    /// name lists them).
-    #[arg(long, default_value = DEFAULT_ACCEL)]
-    accel: AccelKind,
-    /// Depth limit of the BSP or kd-tree [default: 8 + 1.3 log2 N, at most 60].
-    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=i64::from(accel::MAX_TREE_DEPTH)))]
-    max_depth: Option<u32>,
-    /// BSP: a node with at most this many primitives becomes a leaf.
-    #[arg(long, default_value_t = accel::BspParams::default().min_prims,
-          value_parser = clap::value_parser!(u32).range(1..))]
-    min_prims: u32,
-    /// kd-tree: cost of a traversal step (C_T in the SAH).
-    #[arg(long, default_value_t = accel::KdParams::default().c_t)]
-    ct: f32,
-    /// kd-tree: cost of an intersection test (C_I in the SAH).
-    #[arg(long, default_value_t = accel::KdParams::default().c_i)]
-    ci: f32,
-    /// kd-tree: fraction of the cost taken off splits that cut off empty space (0 = the
-    /// paper's cost).
-    #[arg(long, default_value_t = accel::KdParams::default().empty_bonus)]
-    empty_bonus: f32,
-    /// kd-tree build: "exact" (every primitive boundary a candidate, O(N log N)) or
-    /// "binned[:BINS]" (SAH at BINS-1 planes per axis above 32 primitives, the exact sweep
-    /// below: faster build, slightly worse tree; the picture is the same; "binned" alone is
-    /// the default).
-    #[arg(long, default_value_t = accel::KdBuild::default())]
-    kd_build: accel::KdBuild,
-    /// Precision of geometry, trees and intersection: f32 (default; 8-byte tree nodes) or f64
-    /// (16-byte nodes, about twice the primitive memory; exact far from the origin and at
-    /// extreme scales, where f32 shows acne and holes). Colours are f32 either way.
-    #[arg(long, value_enum, default_value = "f32")]
-    precision: Precision,
-    /// Image width [default: the scene's, else 1024; with --height only, the scene's aspect].
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SIZE as i64))]
-    width: Option<u32>,
-    /// Image height [default: the scene's, else 1024; with --width only, the scene's aspect].
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SIZE as i64))]
-    height: Option<u32>,
-    /// Camera in place of the scene's (or of the automatic framing): from x,y,z, at x,y,z,
-    /// up x,y,z and the vertical field of view in degrees, 10 numbers.
-    #[arg(long, value_name = "FX,FY,FZ,AX,AY,AZ,UX,UY,UZ,FOV", allow_hyphen_values = true,
-          value_parser = parse_camera)]
-    camera: Option<CameraArg>,
-    /// A point light at x,y,z with colour r,g,b [default colour: white]; repeat for more. The
-    /// lights given replace the scene's. Intensities are colour / sqrt(number of lights).
-    #[arg(long, value_name = "X,Y,Z[,R,G,B]", allow_hyphen_values = true,
-          value_parser = parse_light)]
-    light: Vec<LightArg>,
-    /// Read files a model references (glTF buffers, OBJ material libraries) even when they lie
-    /// outside the model's folder (absolute paths, `..`, symbolic links leading out).
-    #[arg(long)]
-    allow_outside_uris: bool,
-    /// Mirror bounces after the primary ray.
-    #[arg(long, default_value_t = shade::DEFAULT_MAX_DEPTH,
-          value_parser = clap::value_parser!(u32).range(0..=MAX_DEPTH as i64))]
-    depth: u32,
-    /// Primary rays per pixel (antialiasing), averaged: a k x k grid when N = k^2, else a
-    /// stratified lattice. Costs N times the render time of 1; the default 1 is the paper's
-    /// (and the peers') one ray through each pixel centre.
-    #[arg(long, default_value_t = 1,
-          value_parser = clap::value_parser!(u32).range(1..=i64::from(shade::MAX_SPP)))]
-    spp: u32,
-    /// Ambient term K: adds K * Kd * colour at every hit.
-    #[arg(long, default_value_t = 0.0, value_parser = parse_ambient)]
-    ambient: f32,
-    /// Worker threads [default: one per core].
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
-    threads: Option<u32>,
-    /// Write linear values to PNG, without the sRGB curve (as the peer renderers do).
-    #[arg(long)]
-    linear_png: bool,
-    /// Write render statistics as JSON to this file.
-    #[arg(long, value_name = "FILE.json")]
-    stats: Option<PathBuf>,
-    /// No progress bar, warnings or summary.
-    #[arg(short, long)]
-    quiet: bool,
-}
-
-/// `--camera`: a look-at camera.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct CameraArg {
-    from: DVec3,
-    at: DVec3,
-    up: DVec3,
-    fov_y_deg: f64,
-}
-
-/// `--light`: a point light; `color` `None` is white.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct LightArg {
-    position: DVec3,
-    color: Option<Vec3>,
-}
-
-/// Comma-separated finite numbers (in f64: positions keep what was typed).
-fn parse_numbers(s: &str) -> Result<Vec<f64>, String> {
-    s.split(',')
-        .map(|t| {
-            let t = t.trim();
-            t.parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("'{t}' is not a finite number"))
-        })
-        .collect()
-}
-
-fn parse_camera(s: &str) -> Result<CameraArg, String> {
-    const WANT: &str = "expected 10 comma-separated numbers: from x,y,z, at x,y,z, up x,y,z and \
-                        the vertical field of view in degrees (e.g. 0,1,5,0,0,0,0,1,0,45)";
-    let v = parse_numbers(s).map_err(|e| format!("{e}; {WANT}"))?;
-    if v.len() != 10 {
-        return Err(format!("{} numbers given; {WANT}", v.len()));
-    }
-    let c = CameraArg {
-        from: DVec3::new(v[0], v[1], v[2]),
-        at: DVec3::new(v[3], v[4], v[5]),
-        up: DVec3::new(v[6], v[7], v[8]),
-        fov_y_deg: v[9],
-    };
-    if c.from == c.at {
-        return Err(format!(
-            "from and at are the same point: no view direction; {WANT}"
-        ));
-    }
-    if c.up == DVec3::ZERO {
-        return Err(format!("the up vector is zero; {WANT}"));
-    }
-    if !(c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0) {
-        return Err(format!(
-            "the field of view {} is not between 0 and 180 degrees (exclusive)",
-            c.fov_y_deg
-        ));
-    }
-    Ok(c)
-}
-
-fn parse_light(s: &str) -> Result<LightArg, String> {
-    const WANT: &str = "expected x,y,z or x,y,z,r,g,b (3 or 6 comma-separated numbers, colour \
-                        components >= 0)";
-    let v = parse_numbers(s).map_err(|e| format!("{e}; {WANT}"))?;
-    let position = match v.len() {
-        3 | 6 => DVec3::new(v[0], v[1], v[2]),
-        n => return Err(format!("{n} numbers given; {WANT}")),
-    };
-    let color = (v.len() == 6).then(|| Vec3::new(v[3] as f32, v[4] as f32, v[5] as f32));
-    if color.is_some_and(|c| c.min_element() < 0.0 || !c.is_finite()) {
-        return Err(format!("a colour component is negative; {WANT}"));
-    }
-    Ok(LightArg { position, color })
-}
-
-fn parse_ambient(s: &str) -> Result<f32, String> {
-    let k: f32 = s.parse().map_err(|e| format!("{e}"))?;
-    if k.is_finite() && k >= 0.0 {
-        Ok(k)
-    } else {
-        Err(format!("{s} is not a finite number >= 0"))
-    }
-}
-
-impl Args {
-    /// The tree options given on the command line, checked by the accel crate's constructors.
-    fn accel_params(&self) -> Result<AccelParams, accel::ParamError> {
-        Ok(AccelParams {
-            bsp: BspParams::new(self.max_depth, self.min_prims)?,
-            kd: KdParams::new(
-                self.ct,
-                self.ci,
-                self.empty_bonus,
-                self.max_depth,
-                self.kd_build,
-            )?,
-        })
-    }
-}
-
-/// The image size: both given, or one given and the other from the scene's aspect, or the
-/// scene's resolution, or [`DEFAULT_SIZE`]; an error when an edge exceeds [`MAX_SIZE`] or the
-/// whole [`MAX_PIXELS`] (checked before anything of that size is allocated).
-fn image_size(
-    width: Option<u32>,
-    height: Option<u32>,
-    scene: Option<(u32, u32)>,
-) -> Result<(u32, u32), String> {
-    let (sw, sh) = scene
-        .filter(|&(w, h)| w > 0 && h > 0)
-        .unwrap_or(DEFAULT_SIZE);
-    let derive = |given: u32, num: u32, den: u32| {
-        ((f64::from(given) * f64::from(num) / f64::from(den)).round() as u64).max(1)
-    };
-    let (w, h) = match (width, height) {
-        (Some(w), Some(h)) => (u64::from(w), u64::from(h)),
-        (Some(w), None) => (u64::from(w), derive(w, sh, sw)),
-        (None, Some(h)) => (derive(h, sw, sh), u64::from(h)),
-        (None, None) => (u64::from(sw), u64::from(sh)),
-    };
-    if w > u64::from(MAX_SIZE) || h > u64::from(MAX_SIZE) {
-        return Err(format!(
-            "image size {w}x{h} exceeds {MAX_SIZE} pixels per edge (set --width/--height)"
-        ));
-    }
-    if w * h > MAX_PIXELS {
-        return Err(format!(
-            "image size {w}x{h} is {} pixels, more than the {MAX_PIXELS} accepted (set \
-             --width/--height)",
-            w * h
-        ));
-    }
-    Ok((w as u32, h as u32))
-}
 
 /// A failure and the exit status it maps to (any failure after Ctrl-C: status 130).
 enum Failure {
@@ -315,13 +80,6 @@ fn tree_figures(tree: Option<&TreeStats>) -> serde_json::Map<String, serde_json:
     m
 }
 
-fn precision_name(p: Precision) -> &'static str {
-    match p {
-        Precision::F32 => "f32",
-        Precision::F64 => "f64",
-    }
-}
-
 /// The spinner while loading and building, the bar while rendering.
 struct Progress<'a> {
     spinner: &'a ProgressBar,
@@ -335,6 +93,7 @@ impl Stages for Progress<'_> {
 
     fn rendering(&self) {
         self.spinner.finish_and_clear();
+        self.bar.set_position(0);
         // From here on Ctrl-C cancels the render and the writes; the main thread cleans up.
         interrupt::set_cooperative(true);
         self.bar.reset_elapsed();
@@ -346,9 +105,56 @@ impl Stages for Progress<'_> {
     }
 }
 
+/// Writes `film` (the pixels of `at.window`) to `path` in `format` and, with `stats`, the
+/// statistics document beside it; both through temporary files renamed over their targets
+/// once both are written, so a failure leaves both previous files as they were.
+fn write_outputs<S: serde::Serialize>(
+    path: &Path,
+    film: &shade::Film,
+    at: &Placement,
+    format: Format,
+    linear_png: bool,
+    stats: Option<(&Path, &S)>,
+) -> anyhow::Result<()> {
+    let image_file = (|| -> anyhow::Result<AtomicFile> {
+        let mut f = AtomicFile::create(path)?;
+        output::write(film, at, &mut f, format, linear_png)?;
+        Ok(f)
+    })()
+    .with_context(|| format!("{}: cannot write {}", path.display(), format.name()))?;
+    let mut stats_file = None;
+    if let Some((stats_path, doc)) = stats {
+        let f = (|| -> anyhow::Result<AtomicFile> {
+            let text = serde_json::to_string_pretty(doc).context("cannot encode statistics")?;
+            let mut f = AtomicFile::create(stats_path)?;
+            f.write_all(text.as_bytes())?;
+            f.write_all(b"\n")?;
+            Ok(f)
+        })()
+        .with_context(|| format!("{}: cannot write statistics", stats_path.display()))?;
+        stats_file = Some((stats_path, f));
+    }
+    image_file
+        .commit()
+        .with_context(|| format!("{}: cannot write {}", path.display(), format.name()))?;
+    if let Some((stats_path, f)) = stats_file {
+        f.commit()
+            .with_context(|| format!("{}: cannot write statistics", stats_path.display()))?;
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
-    let args = Args::parse();
-    match run(&args) {
+    let argv: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    let result = if argv.get(1).is_some_and(|a| a == "assemble") {
+        let args = assemble::AssembleArgs::parse_from(
+            std::iter::once(std::ffi::OsString::from("render assemble")).chain(argv[2..].to_vec()),
+        );
+        assemble::run(&args)
+    } else {
+        run(&Args::parse_from(argv))
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         // A cancelled render, or a write refused after Ctrl-C: the temporary files are gone.
         Err(_) if interrupt::interrupted() => {
@@ -367,11 +173,24 @@ fn main() -> ExitCode {
 }
 
 fn run(args: &Args) -> Result<(), Failure> {
+    let input = |e: String| Failure::Input(anyhow!(e));
     let params = args
         .accel_params()
         .map_err(|e| Failure::Input(anyhow!("{e}")))?;
     // Check what can be checked before any work.
     let format = Format::from_path(&args.output).map_err(Failure::Input)?;
+    let region = args.region().map_err(input)?;
+    args.check_frame().map_err(input)?;
+    let frame_list = frames::frames_to_render(args.frames, args.orbit.unwrap_or(0.0), args.frame);
+    let output = Pattern::parse(&args.output).map_err(input)?;
+    let stats_names = args
+        .stats
+        .as_deref()
+        .map(Pattern::parse)
+        .transpose()
+        .map_err(input)?;
+    frames::check_names(&output, stats_names.as_ref(), args.frames, frame_list.len())
+        .map_err(input)?;
     if let Err(e) = interrupt::install() {
         if !args.quiet {
             eprintln!("warning: no Ctrl-C handler ({e}): an interrupt ends the process at once");
@@ -433,13 +252,27 @@ fn run(args: &Args) -> Result<(), Failure> {
         spinner.finish_and_clear();
         Failure::Input(anyhow!(e))
     })?;
+    let window = region.window(width, height).map_err(|e| {
+        spinner.finish_and_clear();
+        Failure::Input(anyhow!(e))
+    })?;
+    let cropped = window != Window::full(width, height);
+    if cropped && format == Format::Png && !args.quiet {
+        spinner.suspend(|| {
+            eprintln!(
+                "warning: {}: a PNG of a window holds the window's pixels alone; only EXR tiles \
+                 (-o TILE.exr) can be put together with `render assemble`",
+                args.output.display()
+            )
+        });
+    }
     let settings = Settings {
         max_depth: args.depth,
         ambient: args.ambient,
         spp: args.spp,
         ..Settings::default()
     };
-    let tiles = settings.tile_count(width, height);
+    let tiles = settings.window_tile_count(&window);
     let bar = if !show_progress {
         ProgressBar::hidden()
     } else {
@@ -467,244 +300,167 @@ fn run(args: &Args) -> Result<(), Failure> {
         params: &params,
         settings: &settings,
         count_work: args.stats.is_some(),
+        window,
+        frames: &frame_list,
+    };
+    let placement = Placement {
+        image: (width, height),
+        window,
+    };
+    let mut warned_headlight = false;
+    let mut each = |outcome: Outcome| -> anyhow::Result<()> {
+        bar.finish_and_clear();
+        spinner.finish_and_clear();
+        if outcome.added_headlight && !args.quiet && !warned_headlight {
+            warned_headlight = true;
+            eprintln!(
+                "warning: {}: the scene has no lights: added a white headlight at the camera",
+                args.scene.display()
+            );
+        }
+        let path = output.path(outcome.frame.index);
+        let stats_path = stats_names.as_ref().map(|p| p.path(outcome.frame.index));
+        let doc = stats_path
+            .as_ref()
+            .map(|_| stats_document(args, &outcome, (width, height), cropped.then_some(window)));
+        write_outputs(
+            &path,
+            &outcome.rendered.film,
+            &placement,
+            format,
+            args.linear_png,
+            stats_path.as_deref().zip(doc.as_ref()),
+        )?;
+        if !args.quiet {
+            summary(args, &outcome, (width, height), window, load_s, &path);
+        }
+        Ok(())
     };
     let outcome = match args.precision {
-        Precision::F32 => pipeline::run::<shade::F32>(scene, &job, &stages, control),
-        Precision::F64 => pipeline::run::<shade::F64>(scene, &job, &stages, control),
+        Precision::F32 => pipeline::run::<shade::F32>(scene, &job, &stages, control, &mut each),
+        Precision::F64 => pipeline::run::<shade::F64>(scene, &job, &stages, control, &mut each),
     };
     bar.finish_and_clear();
     spinner.finish_and_clear();
-    let Outcome {
-        rendered,
-        build_seconds: build_s,
-        render_seconds: render_s,
-        counting_seconds,
-        kind,
-        tree,
-        memory: mem,
-        triangles,
-        spheres,
-        lights,
-        added_headlight,
-    } = outcome.map_err(|stop| match stop {
+    outcome.map_err(|stop| match stop {
         Stop::Setup(e) => Failure::Input(anyhow!("{}: {e}", args.scene.display())),
         Stop::Cancelled(e) => Failure::Other(e.into()),
-    })?;
-    if added_headlight && !args.quiet {
-        eprintln!(
-            "warning: {}: the scene has no lights: added a white headlight at the camera",
-            args.scene.display()
-        );
-    }
+        Stop::Write(e) => Failure::Other(e),
+    })
+}
 
-    // Both outputs are written to temporary files, then renamed over their targets: a failure
-    // on the way leaves both previous files as they were.
-    let image_file = (|| -> anyhow::Result<AtomicFile> {
-        let mut f = AtomicFile::create(&args.output)?;
-        output::write(&rendered.film, &mut f, format, args.linear_png)?;
-        Ok(f)
-    })()
-    .with_context(|| format!("{}: cannot write {}", args.output.display(), format.name()))
-    .map_err(Failure::Other)?;
-
-    let mut stats_file = None;
-    if let Some(path) = &args.stats {
-        let doc = StatsFile {
-            scene: SceneSection {
-                triangles: triangles as u64,
-                spheres: spheres as u64,
-                lights: lights as u64,
-            },
-            accel: AccelSection {
-                kind: kind.name().to_string(),
-                build_seconds: build_s,
-                extra: tree_figures(tree.as_ref()),
-            },
-            precision: precision_name(args.precision).to_string(),
-            render: RenderSection::new(
-                (render_s, counting_seconds.unwrap_or(0.0)),
-                (width, height),
-                args.spp,
-                &rendered.stats,
-            ),
-            memory: mem.clone(),
-        };
-        let f = (|| -> anyhow::Result<AtomicFile> {
-            let text = serde_json::to_string_pretty(&doc).context("cannot encode statistics")?;
-            let mut f = AtomicFile::create(path)?;
-            f.write_all(text.as_bytes())?;
-            f.write_all(b"\n")?;
-            Ok(f)
-        })()
-        .with_context(|| format!("{}: cannot write statistics", path.display()))
-        .map_err(Failure::Other)?;
-        stats_file = Some((path, f));
+/// The `--stats` document of one frame (`window`: the pixels rendered, when not all).
+fn stats_document(args: &Args, o: &Outcome, size: (u32, u32), window: Option<Window>) -> StatsFile {
+    let mut render = RenderSection::new(
+        (o.render_seconds, o.counting_seconds.unwrap_or(0.0)),
+        size,
+        args.spp,
+        &o.rendered.stats,
+    );
+    render.window = window.map(|w| WindowSection {
+        x0: w.x0,
+        x1: w.x1,
+        y0: w.y0,
+        y1: w.y1,
+    });
+    render.frame = o.frame.index;
+    StatsFile {
+        scene: SceneSection {
+            triangles: o.triangles as u64,
+            spheres: o.spheres as u64,
+            lights: o.lights as u64,
+        },
+        accel: AccelSection {
+            kind: o.kind.name().to_string(),
+            build_seconds: o.build_seconds,
+            extra: tree_figures(o.tree.as_ref()),
+        },
+        precision: precision_name(args.precision).to_string(),
+        render,
+        memory: o.memory.clone(),
     }
-    image_file
-        .commit()
-        .with_context(|| format!("{}: cannot write {}", args.output.display(), format.name()))
-        .map_err(Failure::Other)?;
-    if let Some((path, f)) = stats_file {
-        f.commit()
-            .with_context(|| format!("{}: cannot write statistics", path.display()))
-            .map_err(Failure::Other)?;
-    }
+}
 
-    if !args.quiet {
-        let s = &rendered.stats;
-        eprintln!(
-            "scene {}: {} triangles, {} spheres, {} lights (loaded in {:.3} s)",
-            args.scene.display(),
-            triangles,
-            spheres,
-            lights,
-            load_s
-        );
-        let shape = match &tree {
-            Some(t) => {
-                format!(
-                    " ({} nodes, {} leaves, depth {}, {:.2} prims/leaf)",
-                    t.nodes, t.leaves, t.max_depth, t.avg_leaf_prims
-                )
-            }
-            None => String::new(),
-        };
-        eprintln!(
-            "accel {}{shape}: built in {:.3} s; {} memory {:.1} MB, {:.1} bytes per primitive",
-            kind.name(),
-            build_s,
-            precision_name(args.precision),
-            (mem.primitive_bytes + mem.shading_bytes + mem.accel_bytes) as f64 / 1e6,
-            mem.bytes_per_primitive
-        );
-        eprintln!(
-            "render {width}x{height}, {} spp, depth {}, {} threads: {:.3} s",
-            args.spp,
-            args.depth,
-            rayon::current_num_threads(),
-            render_s
-        );
-        eprintln!(
-            "rays {} primary, {} shadow, {} reflection: {} total, {:.2} Mrays/s",
-            s.rays.primary,
-            s.rays.shadow,
-            s.rays.reflection,
-            s.rays.total(),
-            s.rays.total() as f64 / render_s.max(1e-9) / 1e6
-        );
-        if let Some(counting_s) = counting_seconds {
-            let rays = s.rays.total().max(1) as f64;
-            eprintln!(
-                "work {} traversal steps, {} intersection tests ({:.2} N_TS, {:.2} N_IT per ray; \
-                 counted in a separate pass of {:.3} s)",
-                s.work.traversal_steps,
-                s.work.intersection_tests,
-                s.work.traversal_steps as f64 / rays,
-                s.work.intersection_tests as f64 / rays,
-                counting_s
-            );
+/// The summary on stderr after a frame is written.
+fn summary(
+    args: &Args,
+    o: &Outcome,
+    (width, height): (u32, u32),
+    window: Window,
+    load_s: f64,
+    path: &Path,
+) {
+    let s = &o.rendered.stats;
+    let mem = &o.memory;
+    let render_s = o.render_seconds;
+    eprintln!(
+        "scene {}: {} triangles, {} spheres, {} lights (loaded in {:.3} s)",
+        args.scene.display(),
+        o.triangles,
+        o.spheres,
+        o.lights,
+        load_s
+    );
+    let shape = match &o.tree {
+        Some(t) => {
+            format!(
+                " ({} nodes, {} leaves, depth {}, {:.2} prims/leaf)",
+                t.nodes, t.leaves, t.max_depth, t.avg_leaf_prims
+            )
         }
-        eprintln!("wrote {}", args.output.display());
+        None => String::new(),
+    };
+    eprintln!(
+        "accel {}{shape}: built in {:.3} s; {} memory {:.1} MB, {:.1} bytes per primitive",
+        o.kind.name(),
+        o.build_seconds,
+        precision_name(args.precision),
+        (mem.primitive_bytes + mem.shading_bytes + mem.accel_bytes) as f64 / 1e6,
+        mem.bytes_per_primitive
+    );
+    let part = if window == Window::full(width, height) {
+        String::new()
+    } else {
+        format!(" (pixels {window})")
+    };
+    let frame = match o.frame.index {
+        Some(k) => format!(", frame {k} ({} degrees)", o.frame.degrees),
+        None => String::new(),
+    };
+    eprintln!(
+        "render {width}x{height}{part}{frame}, {} spp, depth {}, {} threads: {:.3} s",
+        args.spp,
+        args.depth,
+        rayon::current_num_threads(),
+        render_s
+    );
+    eprintln!(
+        "rays {} primary, {} shadow, {} reflection: {} total, {:.2} Mrays/s",
+        s.rays.primary,
+        s.rays.shadow,
+        s.rays.reflection,
+        s.rays.total(),
+        s.rays.total() as f64 / render_s.max(1e-9) / 1e6
+    );
+    if let Some(counting_s) = o.counting_seconds {
+        let rays = s.rays.total().max(1) as f64;
+        eprintln!(
+            "work {} traversal steps, {} intersection tests ({:.2} N_TS, {:.2} N_IT per ray; \
+             counted in a separate pass of {:.3} s)",
+            s.work.traversal_steps,
+            s.work.intersection_tests,
+            s.work.traversal_steps as f64 / rays,
+            s.work.intersection_tests as f64 / rays,
+            counting_s
+        );
     }
-    Ok(())
+    eprintln!("wrote {}", path.display());
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::CommandFactory;
-
-    #[test]
-    fn clap_definition_is_consistent() {
-        Args::command().debug_assert();
-    }
-
-    #[test]
-    fn size_rules() {
-        assert_eq!(image_size(None, None, None), Ok((1024, 1024)));
-        assert_eq!(image_size(None, None, Some((320, 240))), Ok((320, 240)));
-        assert_eq!(
-            image_size(Some(640), None, Some((320, 240))),
-            Ok((640, 480))
-        );
-        assert_eq!(
-            image_size(None, Some(120), Some((320, 240))),
-            Ok((160, 120))
-        );
-        assert_eq!(
-            image_size(Some(10), Some(20), Some((320, 240))),
-            Ok((10, 20))
-        );
-        assert_eq!(image_size(Some(100), None, None), Ok((100, 100)));
-        assert_eq!(image_size(Some(1), None, Some((1000, 1))), Ok((1, 1)));
-        assert!(image_size(None, None, Some((40000, 10))).is_err());
-        assert!(image_size(Some(16384), None, Some((1, 2))).is_err());
-        // A zero scene resolution is ignored.
-        assert_eq!(image_size(None, None, Some((0, 5))), Ok((1024, 1024)));
-        // The total is capped too: each edge may reach the limit, not both.
-        assert_eq!(image_size(Some(16384), Some(8192), None), Ok((16384, 8192)));
-        let e = image_size(Some(16384), Some(16384), None).unwrap_err();
-        assert!(e.contains("268435456 pixels"), "{e}");
-        assert!(image_size(None, None, Some((16384, 16384))).is_err());
-        assert!(image_size(None, Some(16384), Some((1, 1))).is_err());
-    }
-
-    #[test]
-    fn camera_and_light_arguments() {
-        let c = parse_camera("1, 2,3,0,0,0,0,1,0,45").unwrap();
-        assert_eq!(c.from, DVec3::new(1.0, 2.0, 3.0));
-        assert_eq!((c.at, c.up, c.fov_y_deg), (DVec3::ZERO, DVec3::Y, 45.0));
-        for (bad, says) in [
-            ("1,2,3", "3 numbers given"),
-            ("1,2,3,0,0,0,0,1,0,45,7", "11 numbers"),
-            ("1,2,x,0,0,0,0,1,0,45", "'x' is not a finite number"),
-            ("1,2,3,0,0,0,0,1,0,inf", "not a finite number"),
-            ("1,1,1,1,1,1,0,1,0,45", "same point"),
-            ("0,0,1,0,0,0,0,0,0,45", "up vector is zero"),
-            ("0,0,1,0,0,0,0,1,0,180", "between 0 and 180"),
-            ("0,0,1,0,0,0,0,1,0,0", "between 0 and 180"),
-        ] {
-            let e = parse_camera(bad).unwrap_err();
-            assert!(e.contains(says), "{bad}: {e}");
-        }
-        assert!(parse_camera("1,2").unwrap_err().contains("expected 10"));
-
-        assert_eq!(
-            parse_light("-1,2,3").unwrap(),
-            LightArg {
-                position: DVec3::new(-1.0, 2.0, 3.0),
-                color: None
-            }
-        );
-        assert_eq!(
-            parse_light("0,0,0,1,0.5,0").unwrap().color,
-            Some(Vec3::new(1.0, 0.5, 0.0))
-        );
-        for bad in ["1,2", "1,2,3,4", "1,2,3,1,1,-1", "1,nan,3", ""] {
-            let e = parse_light(bad).unwrap_err();
-            assert!(e.contains("expected x,y,z"), "{bad}: {e}");
-        }
-
-        // Negative numbers are values, not flags; lights repeat.
-        let a = Args::try_parse_from([
-            "render",
-            "m.obj",
-            "--camera",
-            "-1,-2,-3,0,0,0,0,1,0,30",
-            "--light",
-            "-5,5,5",
-            "--light",
-            "1,1,1,0,0,1",
-            "--allow-outside-uris",
-        ])
-        .unwrap();
-        assert_eq!(a.camera.unwrap().from, DVec3::new(-1.0, -2.0, -3.0));
-        assert_eq!(a.light.len(), 2);
-        assert_eq!(a.light[1].color, Some(Vec3::Z));
-        assert!(a.allow_outside_uris);
-        let a = Args::try_parse_from(["render", "m.obj"]).unwrap();
-        assert!(a.camera.is_none() && a.light.is_empty() && !a.allow_outside_uris);
-    }
+    use std::path::PathBuf;
 
     #[test]
     fn a_refused_uri_suggests_the_flag_on_one_line() {
@@ -722,44 +478,5 @@ mod tests {
             message: "two\nlines".into(),
         };
         assert_eq!(load_message(&e), "b.glb: node 1: two lines");
-    }
-
-    #[test]
-    fn arguments_are_validated() {
-        let parse = |a: &[&str]| Args::try_parse_from([&["render", "s.nff"], a].concat());
-        assert!(parse(&[]).is_ok());
-        let a = parse(&[]).unwrap();
-        assert_eq!((a.depth, a.ambient, a.accel), (3, 0.0, AccelKind::Kd));
-        assert_eq!(a.kd_build, accel::KdBuild::default());
-        assert_eq!(a.accel_params(), Ok(AccelParams::default()));
-        let bad_ct = parse(&["--ct", "0"]).unwrap().accel_params().unwrap_err();
-        assert!(bad_ct.to_string().contains("C_T"), "{bad_ct}");
-        for (name, kind) in [
-            ("none", AccelKind::None),
-            ("bsp", AccelKind::Bsp),
-            ("kd", AccelKind::Kd),
-        ] {
-            assert_eq!(parse(&["--accel", name]).unwrap().accel, kind);
-        }
-        assert_eq!(a.output, PathBuf::from("out.png"));
-        assert!(parse(&["--width", "0"]).is_err());
-        assert!(parse(&["--height", "-3"]).is_err());
-        assert!(parse(&["--depth", "1000"]).is_err());
-        assert!(parse(&["--ambient", "NaN"]).is_err());
-        assert!(parse(&["--ambient", "inf"]).is_err());
-        assert!(parse(&["--ambient", "-1"]).is_err());
-        assert!(parse(&["--accel", "octree"]).is_err());
-        assert!(parse(&["--threads", "0"]).is_err());
-        assert!(parse(&["--spp", "0"]).is_err());
-        assert!(parse(&["--spp", "5000"]).is_err());
-        assert_eq!(parse(&["--spp", "16"]).unwrap().spp, 16);
-        assert_eq!(a.spp, 1);
-        assert_eq!(a.precision, Precision::F32);
-        assert_eq!(
-            parse(&["--precision", "f64"]).unwrap().precision,
-            Precision::F64
-        );
-        assert!(parse(&["--precision", "f16"]).is_err());
-        assert!(parse(&["--ambient", "0.1", "--depth", "0", "--linear-png"]).is_ok());
     }
 }

@@ -1,9 +1,14 @@
 //! Image output: 8-bit PNG (sRGB or linear) and 32-bit float OpenEXR, chosen by extension.
+//!
+//! A film of a window of the image (a crop, a tile) goes to OpenEXR as pbrt writes partial
+//! images: the display window is the whole image, the data window the film's pixels (OpenEXR's
+//! region of interest), so that `render assemble` can put tiles back in place. To PNG it is the
+//! window's pixels alone.
 
 use anyhow::{bail, Result};
 use image::codecs::png::PngEncoder;
 use image::ImageEncoder;
-use shade::Film;
+use shade::{Film, Window};
 use std::io::{Seek, Write};
 use std::path::Path;
 
@@ -76,14 +81,40 @@ pub fn to_rgb8(film: &Film, linear: bool) -> Vec<u8> {
     out
 }
 
-/// Encodes `film` in `format` into `out` (a file being written atomically, in `render`);
-/// `linear_png` skips the sRGB curve for PNG.
+/// Where a film lies: the size of the whole image and the window of it the film holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Placement {
+    pub image: (u32, u32),
+    pub window: Window,
+}
+
+impl Placement {
+    /// A film that is the whole `width x height` image.
+    pub fn full(width: u32, height: u32) -> Placement {
+        Placement {
+            image: (width, height),
+            window: Window::full(width, height),
+        }
+    }
+}
+
+/// Encodes `film`, the pixels of `at.window` of the image, in `format` into `out` (a file being
+/// written atomically, in `render`); `linear_png` skips the sRGB curve for PNG.
 pub fn write<W: Write + Seek>(
     film: &Film,
+    at: &Placement,
     out: &mut W,
     format: Format,
     linear_png: bool,
 ) -> Result<()> {
+    if (film.width(), film.height()) != (at.window.width(), at.window.height()) {
+        bail!(
+            "a {}x{} film is not the window {}",
+            film.width(),
+            film.height(),
+            at.window
+        );
+    }
     match format {
         Format::Png => {
             let buf = to_rgb8(film, linear_png);
@@ -97,14 +128,26 @@ pub fn write<W: Write + Seek>(
                 .map_err(anyhow::Error::from)
         }
         Format::Exr => {
-            use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
+            use exr::prelude::{
+                Encoding, Image, ImageAttributes, IntegerBounds, Layer, LayerAttributes,
+                SpecificChannels, Vec2, WritableImage,
+            };
             let w = film.width() as usize;
             let px = film.pixels();
             let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
                 let p = px[y * w + x];
                 (p.x, p.y, p.z)
             });
-            Image::from_channels((w, film.height() as usize), channels)
+            let (iw, ih) = at.image;
+            let display = IntegerBounds::new(Vec2(0, 0), Vec2(iw as usize, ih as usize));
+            let position = Vec2(at.window.x0 as i32, at.window.y0 as i32);
+            let layer = Layer::new(
+                (w, film.height() as usize),
+                LayerAttributes::default().with_position(position),
+                Encoding::default(),
+                channels,
+            );
+            Image::new(ImageAttributes::new(display), layer)
                 .write()
                 .to_buffered(out)
                 .map_err(anyhow::Error::from)

@@ -3,7 +3,8 @@
 //! Shape: `{"scene": {"triangles", "spheres", "lights"}, "accel": {"kind", "build_seconds", ...},
 //! "precision": "f32" | "f64",
 //! "render": {"seconds", "counting_seconds", "width", "height", "spp", "rays": {"primary",
-//! "shadow", "reflection"}, "hits": {...}, "traversal_steps", "intersection_tests"},
+//! "shadow", "reflection"}, "hits": {...}, "traversal_steps", "intersection_tests", and for a
+//! window of the image "window": {"x0", "x1", "y0", "y1"}, for a frame of a sequence "frame"},
 //! "memory": {"primitive_bytes", "shading_bytes", "accel_bytes", "bytes_per_primitive"}}`. The accel section takes any
 //! further keys (tree structure figures) through [`AccelSection::extra`].
 
@@ -83,6 +84,21 @@ pub struct RenderSection {
     pub hits: Kinds,
     pub traversal_steps: u64,
     pub intersection_tests: u64,
+    /// The pixels rendered, when not the whole `width x height` image (the counts are theirs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub window: Option<WindowSection>,
+    /// The frame's number in a `--frames` sequence.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frame: Option<u32>,
+}
+
+/// A window of the image: columns `x0..x1`, rows `y0..y1` (half-open).
+#[derive(Debug, Serialize)]
+pub struct WindowSection {
+    pub x0: u32,
+    pub x1: u32,
+    pub y0: u32,
+    pub y1: u32,
 }
 
 #[derive(Debug, Serialize)]
@@ -120,6 +136,8 @@ impl RenderSection {
             hits: s.hits.into(),
             traversal_steps: s.work.traversal_steps,
             intersection_tests: s.work.intersection_tests,
+            window: None,
+            frame: None,
         }
     }
 }
