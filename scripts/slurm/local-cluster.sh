@@ -46,18 +46,18 @@ missing_packages() {
 
 cmd_install() {
     local missing
-    missing=$(missing_packages)
-    if [[ -z $missing ]]; then
+    read -r -a missing <<<"$(missing_packages)"
+    if ((${#missing[@]} == 0)); then
         echo "local-cluster.sh: ${PACKAGES[*]} already installed"
         return
     fi
     need_root install
-    command -v apt-get >/dev/null || die "missing $missing and no apt-get to install them"
-    echo "local-cluster.sh: installing $missing"
+    command -v apt-get >/dev/null || die "missing ${missing[*]} and no apt-get to install them"
+    echo "local-cluster.sh: installing ${missing[*]}"
     # A machine without an init system has the daemons' services refused, which is what we want:
     # start runs its own.
     apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $missing \
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" \
         >"${TMPDIR:-/tmp}/sahara-slurm-apt.log" 2>&1 ||
         { tail -n 20 "${TMPDIR:-/tmp}/sahara-slurm-apt.log" >&2; die "apt-get install failed"; }
 }

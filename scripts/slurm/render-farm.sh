@@ -34,7 +34,7 @@
 # arguments; 130 interrupted (the jobs are cancelled).
 set -euo pipefail
 
-PROG=render-farm.sh
+PROG="render-farm.sh"
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 
 usage() {
@@ -179,6 +179,8 @@ qargs() {
     done
 }
 
+# The job scripts: what is in single quotes is for the job's shell to expand.
+# shellcheck disable=SC2016
 {
     echo '#!/usr/bin/env bash'
     echo "# A tile task of $PROG: task I renders tile I%$tiles of frame I/$tiles."
@@ -222,7 +224,9 @@ cancel_all() {
     local ids=()
     [[ -n $array ]] && ids+=("$array")
     [[ -n $assembly ]] && ids+=("$assembly")
-    ((${#ids[@]})) && scancel "${ids[@]}" 2>/dev/null || true
+    if ((${#ids[@]})); then
+        scancel "${ids[@]}" 2>/dev/null || true
+    fi
 }
 trap 'cancel_all; echo "$PROG: interrupted: cancelled jobs ${array:-} ${assembly:-}" >&2; exit 130' INT TERM
 
