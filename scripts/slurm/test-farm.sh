@@ -63,6 +63,9 @@ finish() {
     exit "$rc"
 }
 trap finish EXIT
+# Killed or interrupted is failed (the exit trap then stops the cluster all the same).
+trap 'exit 143' TERM
+trap 'exit 130' INT
 
 check() {
     echo "   ok: $*"
@@ -82,6 +85,7 @@ farm() { "$SLURM/render-farm.sh" --timeout 600 "$@"; }
 start_cluster() {
     cluster_up=1
     "$SLURM/local-cluster.sh" start
+    eval "$("$SLURM/local-cluster.sh" env)"
 }
 
 render_phase() {
