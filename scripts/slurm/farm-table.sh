@@ -7,7 +7,7 @@
 #   farm-table.sh [--update-docs] [--repeats R] [--cpus-per-task C] [SCENE [-- RENDER_OPTIONS]]
 #
 # SCENE defaults to assets/generated/ships.nff (`cargo xtask scenes` writes it) and the options
-# to `--width 1024 --height 1024 --spp 4`. Every tile task gets C CPUs and threads (default 1);
+# to `--width 1024 --height 1024 --spp 16`. Every tile task gets C CPUs and threads (default 1);
 # the one-machine rows run render directly with 1 thread and with all the CPUs of this machine.
 # Each farm run writes the EXR; its PNG is assembled from the same tiles on this machine
 # afterwards, outside the timing. The Slurm clients must reach a cluster whose nodes see this
@@ -24,7 +24,7 @@ OUT=$TARGET/farm
 DOC=$REPO/docs/farm.md
 
 update=0 repeats=3 cpus=1 scene=$REPO/assets/generated/ships.nff
-opts=(--width 1024 --height 1024 --spp 4)
+opts=(--width 1024 --height 1024 --spp 16)
 while (($#)); do
     case $1 in
         --update-docs) update=1 ;;
@@ -40,6 +40,8 @@ done
 [[ -x $RENDER && -x $XTASK ]] ||
     { echo "farm-table.sh: build first: cargo build --release -p render -p xtask" >&2; exit 2; }
 mkdir -p "$OUT"
+# A poll finer than render-farm.sh's default, so that the times are Slurm's rather than the poll's.
+export SAHARA_FARM_POLL=${SAHARA_FARM_POLL:-0.25}
 
 # Microseconds since the epoch.
 now() { echo "${EPOCHREALTIME/./}"; }
@@ -47,40 +49,58 @@ now() { echo "${EPOCHREALTIME/./}"; }
 secs() { printf '%d.%02d' $(($1 / 1000000)) $(($1 / 10000 % 100)); }
 # The median of the arguments (integers).
 median() { printf '%s\n' "$@" | sort -n | sed -n "$((($# + 1) / 2))p"; }
-sha() { sha256sum "$1" | cut -c1-16; }
-pixels_sha() { "$XTASK" exr-pixels "$1" | sha256sum | cut -c1-16; }
+sha() { sha256sum "$1" | cut -d' ' -f1; }
+pixels_sha() { "$XTASK" exr-pixels "$1" | sha256sum | cut -d' ' -f1; }
+
+load_before=$(cut -d' ' -f1-3 /proc/loadavg)
+# The settings: one:T renders directly with T threads, farm:N through Slurm in N tiles.
+settings=(one:1 "one:$(nproc)" farm:1 farm:4 farm:16)
+declare -A times=()
+# One timed run of setting $1, writing $OUT/$1.exr (and, directly rendered, $OUT/$1.png).
+run_setting() {
+    local kind=${1%%:*} n=${1#*:} t0
+    t0=$(now)
+    if [[ $kind == one ]]; then
+        "$RENDER" "$scene" "${opts[@]}" --threads "$n" -q -o "$OUT/$1.png"
+    else
+        scripts/slurm/render-farm.sh "$scene" "$OUT/$1.exr" --tiles "$n" \
+            --cpus-per-task "$cpus" --render "$RENDER" -- "${opts[@]}" >/dev/null
+    fi
+    times[$1]+=" $(($(now) - t0))"
+}
+# The repeats go round the settings, so that a burst of load from elsewhere falls on all alike.
+for ((r = 0; r < repeats; r++)); do
+    for s in "${settings[@]}"; do
+        run_setting "$s"
+    done
+done
 
 rows=()
 one_png="" one_exr=""
-for threads in 1 "$(nproc)"; do
-    times=()
-    for ((r = 0; r < repeats; r++)); do
-        t0=$(now)
-        "$RENDER" "$scene" "${opts[@]}" --threads "$threads" -q -o "$OUT/one.png"
-        times+=($(($(now) - t0)))
-    done
-    "$RENDER" "$scene" "${opts[@]}" --threads "$threads" -q -o "$OUT/one.exr"
-    png=$(sha "$OUT/one.png") exr=$(pixels_sha "$OUT/one.exr")
+for s in "${settings[@]}"; do
+    kind=${s%%:*} n=${s#*:}
+    if [[ $kind == one ]]; then
+        # The EXR is written apart, untimed: the timed runs wrote the PNG.
+        "$RENDER" "$scene" "${opts[@]}" --threads "$n" -q -o "$OUT/$s.exr"
+        label="one machine, \`render --threads $n\`" jobs="1 process"
+    else
+        # The PNG is assembled here from the last run's tiles, untimed.
+        tile_files=()
+        for ((i = 0; i < n; i++)); do
+            tile_files+=("$OUT/$s.farm/tile-$i.exr")
+        done
+        "$RENDER" assemble -q -o "$OUT/$s.png" "${tile_files[@]}"
+        plural_t="" plural_c=""
+        ((n > 1)) && plural_t=s
+        ((cpus > 1)) && plural_c=s
+        label="Slurm, $n tile$plural_t of $cpus CPU$plural_c each" jobs="$n task$plural_t + 1"
+    fi
+    png=$(sha "$OUT/$s.png") exr=$(pixels_sha "$OUT/$s.exr")
     [[ -z $one_png ]] && one_png=$png one_exr=$exr
-    same=$([[ $png == "$one_png" && $exr == "$one_exr" ]] && echo yes || echo NO)
-    rows+=("| one machine, render --threads $threads | 1 process | $(secs "$(median "${times[@]}")") | \`$png\` | \`$exr\` | $same |")
-done
-for tiles in 1 4 16; do
-    times=()
-    for ((r = 0; r < repeats; r++)); do
-        t0=$(now)
-        scripts/slurm/render-farm.sh "$scene" "$OUT/farm$tiles.exr" --tiles "$tiles" \
-            --cpus-per-task "$cpus" --render "$RENDER" -- "${opts[@]}" >/dev/null
-        times+=($(($(now) - t0)))
-    done
-    tile_files=()
-    for ((i = 0; i < tiles; i++)); do
-        tile_files+=("$OUT/farm$tiles.farm/tile-$i.exr")
-    done
-    "$RENDER" assemble -o "$OUT/farm$tiles.png" "${tile_files[@]}"
-    png=$(sha "$OUT/farm$tiles.png") exr=$(pixels_sha "$OUT/farm$tiles.exr")
-    same=$([[ $png == "$one_png" && $exr == "$one_exr" ]] && echo yes || echo NO)
-    rows+=("| Slurm, $tiles tile(s) of $cpus CPU(s) | $((tiles + 1)) jobs | $(secs "$(median "${times[@]}")") | \`$png\` | \`$exr\` | $same |")
+    same=NO
+    [[ $png == "$one_png" && $exr == "$one_exr" ]] && same=yes
+    # shellcheck disable=SC2086 # the times are a space-separated list
+    rows+=("| $label | $jobs | $(secs "$(median ${times[$s]})") | \`${png:0:16}\` | \`${exr:0:16}\` | $same |")
 done
 
 node=$(sinfo -h -N -o '%N: %c CPUs, %m MB' | head -n 1)
@@ -89,10 +109,10 @@ node=$(sinfo -h -N -o '%N: %c CPUs, %m MB' | head -n 1)
     echo "Measured $(date -u '+%Y-%m-%d %H:%M UTC') with \`scripts/slurm/farm-table.sh" \
         "--repeats $repeats --cpus-per-task $cpus $(realpath --relative-to="$REPO" "$scene")" \
         "-- ${opts[*]}\` at commit $(git rev-parse --short HEAD), one Slurm node ($node)," \
-        "load average $(cut -d' ' -f1-3 /proc/loadavg) after. Wall seconds, median of" \
-        "$repeats; hashes: the first 16 hex digits of SHA-256."
+        "load average $load_before before and $(cut -d' ' -f1-3 /proc/loadavg) after. Wall seconds," \
+        "median of $repeats runs taken in turn, polling every $SAHARA_FARM_POLL s; hashes: the first 16 hex digits of SHA-256, compared in full."
     echo
-    echo "| setting | jobs | wall time (s) | PNG sha256 | EXR pixels sha256 | same as one machine |"
+    echo "| setting | jobs | wall time (s) | PNG sha256 | EXR pixels sha256 | same as the first row |"
     echo "|---|---|---:|---|---|---|"
     printf '%s\n' "${rows[@]}"
     echo "<!-- farm-table:end -->"
