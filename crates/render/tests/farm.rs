@@ -77,8 +77,11 @@ fn json(p: &Path) -> serde_json::Value {
     serde_json::from_slice(&read(p)).unwrap()
 }
 
-/// The display window, data window (corner and size) and channel names of an EXR.
-fn exr_layout(p: &Path) -> ((usize, usize), (i32, i32), (usize, usize), Vec<String>) {
+/// The display window's size, the data window's corner and size, and the channel names of an
+/// EXR.
+type Layout = ((usize, usize), (i32, i32), (usize, usize), Vec<String>);
+
+fn exr_layout(p: &Path) -> Layout {
     let meta = exr::meta::MetaData::read_from_file(p, false).unwrap();
     let h = &meta.headers[0];
     let d = h.shared_attributes.display_window;
@@ -476,7 +479,11 @@ fn assemble_refuses_gaps_overlaps_and_foreign_files() {
         &[],
         "channels G (F32), R (F32), but",
     );
-    check(&[rg.clone()], &[], "expected those render writes");
+    check(
+        std::slice::from_ref(&rg),
+        &[],
+        "expected those render writes",
+    );
     // Not an EXR at all, a missing file, and a truncated tile.
     let png = d.join("t.png");
     render(&png, &[]);
