@@ -460,6 +460,13 @@ fn sum_stats(tiles: &[TileHeader]) -> Result<Value, Failure> {
 /// Runs `render assemble`.
 pub fn run(args: &AssembleArgs) -> Result<(), Failure> {
     let format = Format::from_path(&args.output).map_err(Failure::Input)?;
+    // Ctrl-C removes the temporary files and ends the process at once (nothing cooperative
+    // runs here): the targets stay as they were.
+    if let Err(e) = crate::interrupt::install() {
+        if !args.quiet {
+            eprintln!("warning: no Ctrl-C handler ({e}): an interrupt ends the process at once");
+        }
+    }
     let mut headers = Vec::with_capacity(args.tiles.len());
     for t in &args.tiles {
         headers.push(read_header(t)?);
