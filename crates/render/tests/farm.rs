@@ -534,3 +534,28 @@ fn assemble_refuses_gaps_overlaps_and_foreign_files() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(out.exists() && stats.exists());
 }
+
+#[test]
+fn an_unlit_scene_s_headlight_follows_each_frame_s_camera() {
+    // No camera (framed) and no light (a headlight at the camera): a frame rendered alone
+    // equals the same frame of the sequence, whose world gets the light per frame.
+    let d = scratch("headlight-frames");
+    let scene = d.join("bare.nff");
+    std::fs::write(&scene, "f 1 0 0 1 0 0 0 1\ns 3 2 1 0.5\ns 0 0 0 1\n").unwrap();
+    let frames = |out: &Path, extra: &[&str]| {
+        let mut a = vec![os(&scene), os("-o"), os(out), os("-q")];
+        a.extend(
+            [
+                "--width", "40", "--height", "30", "--frames", "3", "--orbit", "120",
+            ]
+            .map(os),
+        );
+        a.extend(extra.iter().map(os));
+        let o = run(&a);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    };
+    frames(&d.join("s_%d.png"), &[]);
+    frames(&d.join("k_%d.png"), &["--frame", "1"]);
+    assert!(read(&d.join("k_1.png")) == read(&d.join("s_1.png")));
+    assert!(read(&d.join("s_0.png")) != read(&d.join("s_1.png")));
+}
