@@ -77,8 +77,11 @@ fn json(p: &Path) -> serde_json::Value {
     serde_json::from_slice(&read(p)).unwrap()
 }
 
-/// The display window, data window (corner and size) and channel names of an EXR.
-fn exr_layout(p: &Path) -> ((usize, usize), (i32, i32), (usize, usize), Vec<String>) {
+/// The display window's size, the data window's corner and size, and the channel names of an
+/// EXR.
+type Layout = ((usize, usize), (i32, i32), (usize, usize), Vec<String>);
+
+fn exr_layout(p: &Path) -> Layout {
     let meta = exr::meta::MetaData::read_from_file(p, false).unwrap();
     let h = &meta.headers[0];
     let d = h.shared_attributes.display_window;
@@ -476,7 +479,11 @@ fn assemble_refuses_gaps_overlaps_and_foreign_files() {
         &[],
         "channels G (F32), R (F32), but",
     );
-    check(&[rg.clone()], &[], "expected those render writes");
+    check(
+        std::slice::from_ref(&rg),
+        &[],
+        "expected those render writes",
+    );
     // Not an EXR at all, a missing file, and a truncated tile.
     let png = d.join("t.png");
     render(&png, &[]);
@@ -526,4 +533,29 @@ fn assemble_refuses_gaps_overlaps_and_foreign_files() {
     let o = assemble(&out, &["--stats", stats.to_str().unwrap()], &tiles);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(out.exists() && stats.exists());
+}
+
+#[test]
+fn an_unlit_scene_s_headlight_follows_each_frame_s_camera() {
+    // No camera (framed) and no light (a headlight at the camera): a frame rendered alone
+    // equals the same frame of the sequence, whose world gets the light per frame.
+    let d = scratch("headlight-frames");
+    let scene = d.join("bare.nff");
+    std::fs::write(&scene, "f 1 0 0 1 0 0 0 1\ns 3 2 1 0.5\ns 0 0 0 1\n").unwrap();
+    let frames = |out: &Path, extra: &[&str]| {
+        let mut a = vec![os(&scene), os("-o"), os(out), os("-q")];
+        a.extend(
+            [
+                "--width", "40", "--height", "30", "--frames", "3", "--orbit", "120",
+            ]
+            .map(os),
+        );
+        a.extend(extra.iter().map(os));
+        let o = run(&a);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    };
+    frames(&d.join("s_%d.png"), &[]);
+    frames(&d.join("k_%d.png"), &["--frame", "1"]);
+    assert!(read(&d.join("k_1.png")) == read(&d.join("s_1.png")));
+    assert!(read(&d.join("s_0.png")) != read(&d.join("s_1.png")));
 }
