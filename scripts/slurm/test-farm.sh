@@ -77,6 +77,14 @@ die() {
     exit 1
 }
 
+# The ray and hit counts, traversal steps and intersection tests of statistics file $1, sorted.
+counts() {
+    {
+        sed -n '/"rays"/,/}/p; /"hits"/,/}/p' "$1" | sed 's/,$//' | grep -v '[{}]' | sed 's/^ *//'
+        grep -E '"(traversal_steps|intersection_tests)"' "$1" | sed 's/,$//; s/^ *//'
+    } | sort
+}
+
 # The canonical pixels of EXR $1 into file $2.
 exr_pixels() { "$XTASK" exr-pixels "$1" >"$2"; }
 
@@ -92,14 +100,20 @@ render_phase() {
     local o="$work/out" image
     mkdir -p "$o"
     # The one-machine renders, all threads.
-    "$RENDER" "$SCENE" -q -o "$o/one.png"
+    "$RENDER" "$SCENE" -q -o "$o/one.png" --stats "$o/one.json"
     "$RENDER" "$SCENE" -q -o "$o/one.exr"
     "$RENDER" "$SCENE" -q --frames 2 --orbit 40 -o "$o/one_%04d.png"
 
-    image=$(farm "$SCENE" "$o/farm4.png" --tiles 4)
+    image=$(farm "$SCENE" "$o/farm4.png" --tiles 4 --stats)
     [[ $image == "$o/farm4.png" ]] || die "render-farm.sh printed '$image', not $o/farm4.png"
     cmp "$o/one.png" "$o/farm4.png"
     check "4 tiles, 1 thread each: the PNG is the one-machine PNG byte for byte"
+    counts "$o/one.json" >"$o/one.counts"
+    counts "$o/farm4.json" >"$o/farm4.counts"
+    [[ $(wc -l <"$o/one.counts") -eq 8 ]] || die "one.json lacks the ray and hit counts"
+    cmp "$o/one.counts" "$o/farm4.counts"
+    grep -q '"tiles": 4' "$o/farm4.json" || die "farm4.json does not say it sums 4 tiles"
+    check "--stats: the 4 tiles' rays, hits, steps and tests sum to the one-machine counts"
 
     farm "$SCENE" "$o/farm7.exr" --tiles 7 --cpus-per-task 2 >/dev/null
     exr_pixels "$o/one.exr" "$o/one.pixels"
