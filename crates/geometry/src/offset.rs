@@ -1,7 +1,10 @@
 //! Origins of secondary rays: [`offset_ray_origin`] moves a hit point off its surface past its
 //! error bound ([`HIT_POINT_REL_ERROR`]), so a shadow or reflection ray does not hit the surface
-//! it leaves, at any scale and with no epsilon tuned per scene.
+//! it leaves, at any scale and with no epsilon tuned per scene; [`offset_ray_origin_through`]
+//! does the same to the far side, for a transmitted ray.
 
+#[cfg(test)]
+use super::Ray;
 use super::{Real, RealBits, Vec3};
 
 /// Relative error of a hit point computed from a primitive's own coordinates (a barycentric
@@ -51,8 +54,22 @@ pub fn offset_ray_origin(p: Vec3, n: Vec3, error: Real) -> Vec3 {
     out
 }
 
+/// The origin of a ray that leaves a hit point through its surface (a transmitted ray, refracted
+/// into or out of a transmitter): [`offset_ray_origin`] to the far side.
+///
+/// `n` is the geometric normal turned toward the *incoming* ray, as shading has it; the origin
+/// moves against it, past the same error bound, so the new ray starts beyond the surface it
+/// crosses and cannot hit it again there (a triangle's plane lies behind it; a sphere entered is
+/// met next at its far wall, a sphere left is behind it). The two offsets are mirror images:
+/// `offset_ray_origin(p, -n, e)`, bit for bit.
+#[inline]
+pub fn offset_ray_origin_through(p: Vec3, n: Vec3, error: Real) -> Vec3 {
+    offset_ray_origin(p, -n, error)
+}
+
 #[cfg(test)]
 mod tests {
+    use super::super::{Primitive, Sphere, Triangle};
     use super::*;
 
     #[test]
@@ -91,5 +108,101 @@ mod tests {
         let p = Vec3::new(3e-7, -2e-7, 1e-7);
         let q = offset_ray_origin(p, Vec3::Z, HIT_POINT_REL_ERROR * 1e-6);
         assert!(q.z > p.z && q.z - p.z < 1e-9, "moved {}", q.z - p.z);
+    }
+
+    /// A small deterministic generator of reals in -1..1.
+    fn rng(seed: u64) -> impl FnMut() -> Real {
+        let mut x = seed;
+        move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            ((x >> 40) as f64 / (1u64 << 24) as f64 * 2.0 - 1.0) as Real
+        }
+    }
+
+    /// Rays crossing triangles at many scales and distances from the origin, in the direction
+    /// they came (the limit of a refraction by index 1) and bent toward the far side's normal:
+    /// the far-side origin lies behind the plane, and the ray leaving it never meets the
+    /// triangle again.
+    #[test]
+    fn through_a_triangle_the_origin_is_behind_it_and_never_rehits() {
+        let mut next = rng(0x9E37_79B9_7F4A_7C15);
+        let mut crossed = 0;
+        for round in 0..4000 {
+            let scale = [1e-3, 1.0, 1e2, 1e4][round % 4];
+            let centre = Vec3::new(next(), next(), next()) * scale * 10.0;
+            let v = [0, 1, 2].map(|_| centre + Vec3::new(next(), next(), next()) * scale);
+            let tri = Triangle::new(v[0], v[1], v[2]);
+            let target = (v[0] + v[1] * 2.0 + v[2] * 3.0) / 6.0;
+            let from = target + Vec3::new(next(), next(), next()) * scale * 3.0;
+            let ray = Ray::new(from, (target - from).normalize());
+            let Some(h) = tri.intersect(&ray, Real::INFINITY) else {
+                continue;
+            };
+            let p = v[0] * (1.0 - h.u - h.v) + v[1] * h.u + v[2] * h.v;
+            let mut n = tri.normal().normalize();
+            if n.dot(ray.dir) > 0.0 {
+                n = -n;
+            }
+            let error =
+                HIT_POINT_REL_ERROR * v.iter().map(|x| x.abs().max_element()).fold(0.0, Real::max);
+            let q = offset_ray_origin_through(p, n, error);
+            assert_eq!(q, offset_ray_origin(p, -n, error));
+            // Behind the plane: the plane's signed distance, to its own rounding.
+            let behind = (q - v[0]).dot(n);
+            assert!(behind < 0.0, "round {round}: {behind}");
+            for dir in [ray.dir, (ray.dir - n * 0.5).normalize()] {
+                let h = tri.intersect(&Ray::new(q, dir), Real::INFINITY);
+                assert!(h.is_none(), "round {round}: {h:?}");
+            }
+            crossed += 1;
+        }
+        assert!(crossed > 2000, "{crossed}");
+    }
+
+    /// Rays entering spheres (at many scales, near and far from the origin) start inside past
+    /// the surface and meet the sphere next at its far wall; rays leaving through the far wall
+    /// start outside and miss it.
+    #[test]
+    fn through_a_sphere_the_ray_meets_the_far_wall_next_then_nothing() {
+        let mut next = rng(0x2545_F491_4F6C_DD1D);
+        let mut crossed = 0;
+        for round in 0..4000 {
+            let scale = [1e-3, 1.0, 1e2, 1e4][round % 4];
+            let s = Sphere::new(Vec3::new(next(), next(), next()) * scale * 10.0, scale);
+            let magnitude = s.center.abs().max_element() + s.radius;
+            let error = HIT_POINT_REL_ERROR * magnitude;
+            let aim = s.center + Vec3::new(next(), next(), next()) * scale * 0.7;
+            let from = s.center + Vec3::new(next(), next(), next()).normalize() * scale * 4.0;
+            let ray = Ray::new(from, (aim - from).normalize());
+            let Some(h) = s.intersect(&ray, Real::INFINITY) else {
+                continue;
+            };
+            // The hit point as shading takes it: reprojected onto the sphere.
+            let out = (ray.at(h.t) - s.center).normalize();
+            let p = s.center + out * s.radius;
+            // Entering: the faced normal is the outward one.
+            let inside = offset_ray_origin_through(p, out, error);
+            assert!((inside - s.center).length() < s.radius, "round {round}");
+            let far = s
+                .intersect(&Ray::new(inside, ray.dir), Real::INFINITY)
+                .expect("the far wall");
+            let chord = 2.0 * -(p - s.center).dot(ray.dir);
+            assert!(
+                (far.t - chord).abs() <= 1e-2 * s.radius + 1e3 * error,
+                "round {round}: {} against {chord}",
+                far.t
+            );
+            // Leaving through the far wall: the faced normal is the inward one.
+            let out2 = (Ray::new(inside, ray.dir).at(far.t) - s.center).normalize();
+            let p2 = s.center + out2 * s.radius;
+            let outside = offset_ray_origin_through(p2, -out2, error);
+            assert!((outside - s.center).length() > s.radius, "round {round}");
+            let again = s.intersect(&Ray::new(outside, ray.dir), Real::INFINITY);
+            assert!(again.is_none(), "round {round}: {again:?}");
+            crossed += 1;
+        }
+        assert!(crossed > 1000, "{crossed}");
     }
 }

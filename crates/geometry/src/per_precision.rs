@@ -25,7 +25,7 @@ mod triangle_packet;
 pub use aabb::Aabb;
 pub use hit::{Hit, PrimHit, Primitive};
 pub use hit_packet::PacketHits;
-pub use offset::{offset_ray_origin, HIT_POINT_REL_ERROR};
+pub use offset::{offset_ray_origin, offset_ray_origin_through, HIT_POINT_REL_ERROR};
 pub use offset_packet::{normalize_or_lanes, normalize_or_zero_lanes, offset_ray_origin_lanes};
 pub use ray::Ray;
 pub use ray_packet::{lane_vec3s, vec3_lanes, RayPacket, ShearedLanes};
