@@ -33,9 +33,10 @@
 //! |---|---|
 //! | `color` | baseColorFactor RGB (alpha ignored) |
 //! | `ks` (highlight and mirror weight) | `(1 − r) × (m + (1 − m) × F0)`: a smooth metal is a mirror, a rough one (the glTF default `m = r = 1`) is not |
-//! | `kd` | `1 − ks` |
+//! | `kd` | `(1 − ks) (1 − t)` |
 //! | `shine` | `2 / α² − 2` with `α = r²` (the Blinn–Phong exponent matching the GGX roughness), clamped to 1..10⁴ |
-//! | `transmittance`, `ior` | 0 and 1 |
+//! | `transmittance` | `(1 − ks) t`, with `t` = `KHR_materials_transmission`'s transmissionFactor (0 without) times `1 − m` (metal transmits nothing): the diffuse share becomes the transmitted one, as the extension says |
+//! | `ior` | `KHR_materials_ior`'s ior, 1.5 without it (the extension's default), for a transmitter (`t > 0`); 1 otherwise |
 //!
 //! Primitives without a material get the glTF default material (white, `m = r = 1`: matte
 //! white). Textures are not sampled (one warning per scene); emission and alpha modes are

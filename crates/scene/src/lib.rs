@@ -62,16 +62,31 @@ pub struct Light {
     pub color: Option<Vec3>,
 }
 
-/// A Whitted material (NFF `f`): colour, diffuse weight, specular/mirror weight, Phong exponent.
-/// `transmittance` and `ior` are kept as read; the tracer reflects only.
+/// A Whitted material (NFF `f`): colour, diffuse weight, specular/mirror weight, Phong exponent,
+/// transmittance and index of refraction.
+///
+/// A material with `transmittance > 0` is a transmitter: the tracer adds `transmittance` times
+/// the radiance of the ray refracted into (or out of) it by Snell's law with `ior`, the index of
+/// the material against the medium outside (air, 1). The loaders guarantee `ior > 0` (finite)
+/// for transmitters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Material {
     pub color: Vec3,
     pub kd: f32,
     pub ks: f32,
     pub shine: f32,
+    /// NFF `T`: the weight of the transmitted ray, as `ks` is the mirror ray's (0: opaque).
     pub transmittance: f32,
+    /// Index of refraction of the material's inside against its outside (1: no bending).
     pub ior: f32,
+}
+
+impl Material {
+    /// Whether the tracer sends a transmitted ray through surfaces of this material.
+    #[inline]
+    pub fn is_transmitter(&self) -> bool {
+        self.transmittance > 0.0
+    }
 }
 
 impl Default for Material {

@@ -24,6 +24,8 @@
 //!   `hither` (default 0) and `resolution` (default: none) are optional. They are only valid
 //!   directly after `v`. A second `v` block replaces the first, with a warning.
 //! - `f` with six numbers (no `T` and `ior`) means `T = 0`, `ior = 1`, as older files have it.
+//!   A material with `T > 0` (a transmitter) needs a finite positive index of refraction; with
+//!   `T <= 0` (opaque) the index is kept as written and never used (SPD writes `0 0` or `0 1`).
 //! - Negative cone radii (the format's "inside-out" cones) are read as their absolute value; one of
 //!   the two radii may be 0 (a pointed cone).
 //! - Primitives before any `f` use [`Material::default`], added to the materials when first needed.
@@ -32,8 +34,8 @@
 //! Every error names the file and the 1-based line, and says what was expected and what was found,
 //! e.g. `scene.nff:12: expected a number for the sphere radius, found "abc"`. A statement cut off
 //! by the end of the file is reported at the line of its keyword. NaN and infinite numbers, polygons
-//! of fewer than 3 or more than [`MAX_POLYGON_VERTICES`] vertices, non-positive sphere radii and
-//! resolutions that are not whole numbers in `1..=`[`MAX_RESOLUTION`] are errors; a scene without
+//! of fewer than 3 or more than [`MAX_POLYGON_VERTICES`] vertices, non-positive sphere radii, transmitters
+//! without a positive index of refraction and resolutions that are not whole numbers in `1..=`[`MAX_RESOLUTION`] are errors; a scene without
 //! any primitive is [`LoadError::Empty`].
 //!
 //! # Memory and speed
@@ -64,8 +66,6 @@ pub const MAX_RESOLUTION: u32 = 1 << 16;
 /// The number of vertices one mesh may hold (indices are `u32`).
 const MESH_VERTEX_LIMIT: u64 = 1 << 32;
 
-const WARN_TRANSMITTANCE: &str =
-    "refraction ignored: some materials have T > 0, and the tracer reflects only";
 const WARN_SEVERAL_VIEWS: &str = "several viewpoint blocks: the last one is used";
 const WARN_ZERO_NORMALS: &str = "some `pp` vertex normals have zero length";
 const WARN_NOT_UTF8: &str = "bytes that are not UTF-8 were found in comments and ignored";
@@ -181,10 +181,7 @@ impl Parser<'_> {
         Ok(())
     }
 
-    fn finish(mut self) -> Result<Scene, LoadError> {
-        if self.scene.materials.iter().any(|m| m.transmittance > 0.0) {
-            self.warn(WARN_TRANSMITTANCE);
-        }
+    fn finish(self) -> Result<Scene, LoadError> {
         if self.scene.is_empty() {
             return Err(LoadError::Empty {
                 path: self.r.path.to_path_buf(),

@@ -19,8 +19,15 @@
 //! | `Kd` | `color` (grey 0.8 without `Kd`), with `kd = 1` |
 //! | `illum 3`, `5`, `7` (ray-traced reflection) | `ks` = mean of `Ks` (0 without `Ks`), clamped to 0..1: the weight of the highlight *and* of the mirror reflection; `shine` = `Ns` (1000 without `Ns`) |
 //! | any other `illum` (or none) | `ks = 0`: no mirror, hence no highlight either, since the tracer uses one `ks` for both; `shine` = `Ns` (1000 without) is kept |
-//! | `d` (or `Tr` without `d`) | `transmittance = 1 - d` (or `Tr`), clamped to 0..1; kept, not rendered (warning) |
-//! | `Ni` | `ior` (1 without `Ni`) |
+//! | `d` (or `Tr` without `d`) | `transmittance = 1 - d` (or `Tr`), clamped to 0..1: a transmitter when above 0 |
+//! | `Ni` | `ior` (1 without `Ni`, or with one that is not positive) |
+//!
+//! Transparency comes from `d` (dissolve), not from `Tf` (the transmission filter colour): `d`
+//! is what exporters write to make a material see-through, and `d 1` for opaque ones, whereas
+//! many write `Tf 1 1 1` for every material, opaque or not, so reading `Tf` would turn whole
+//! models into glass; a colour filter would also not fit the Whitted material's single weight.
+//! `Tf` is ignored. Glass is then `d 0` (or `Tr 1`) with its `Ni`: `transmittance 1`, refracted
+//! by `Ni`; `Tf` and `illum` 4, 6, 7 or 9 change nothing.
 //!
 //! `illum 2` (the common "highlight on") therefore loses its highlight: a mirror on every
 //! `illum 2` material, as most exporters write it with `Ks 0.5`, would look far more wrong. Faces
@@ -77,8 +84,6 @@ const WARN_PARTIAL_NORMALS: &str =
 const WARN_POLYLINES: &str = "polylines (`l`) skipped: only faces are rendered";
 const WARN_SHORT_FACES: &str = "faces with fewer than 3 vertices skipped";
 const WARN_TEXTURES: &str = "texture maps of the materials are not sampled";
-const WARN_TRANSMITTANCE: &str =
-    "refraction ignored: some materials are transparent (d < 1), and the tracer reflects only";
 const WARN_NON_FINITE_MTL: &str =
     "material values that are not finite numbers were replaced by defaults";
 const WARN_MTL_REWRITTEN: &str =
@@ -337,9 +342,6 @@ pub fn parse(
     }
     if sink.zero_normals {
         warn(&mut warnings, WARN_ZERO_NORMALS);
-    }
-    if scene.materials.iter().any(|m| m.transmittance > 0.0) {
-        warn(&mut warnings, WARN_TRANSMITTANCE);
     }
     scene.meshes = sink.meshes;
     scene.warnings = warnings;

@@ -11,6 +11,8 @@ use std::path::Path;
 const REQUIRED_OK: &[&str] = &[
     "KHR_lights_punctual",
     "KHR_materials_specular",
+    "KHR_materials_transmission",
+    "KHR_materials_ior",
     "KHR_mesh_quantization",
     "KHR_texture_transform",
     "KHR_texture_basisu",

@@ -1,9 +1,12 @@
-//! glTF materials (metallic-roughness, `KHR_materials_specular`) mapped to Whitted materials,
-//! as the table in the loader's docs gives.
+//! glTF materials (metallic-roughness, `KHR_materials_specular`, `KHR_materials_transmission`,
+//! `KHR_materials_ior`) mapped to Whitted materials, as the table in the loader's docs gives.
 
 use super::{unit, Loader, WARN_ALPHA, WARN_EMISSION, WARN_TEXTURES};
 use crate::Material;
 use glam::Vec3;
+
+/// `KHR_materials_ior`'s default index, that of a material without the extension (glass).
+const DEFAULT_IOR: f32 = 1.5;
 
 impl<'a> Loader<'a> {
     /// The index of the Whitted material for a glTF material (mapping in the module docs).
@@ -20,7 +23,9 @@ impl<'a> Loader<'a> {
             || m.emissive_texture().is_some()
             || spec.as_ref().is_some_and(|s| {
                 s.specular_texture().is_some() || s.specular_color_texture().is_some()
-            });
+            })
+            || m.transmission()
+                .is_some_and(|t| t.transmission_texture().is_some());
         if textured {
             self.warn(WARN_TEXTURES);
         }
@@ -43,13 +48,23 @@ impl<'a> Loader<'a> {
         let ks = unit((1.0 - rough) * (metallic + (1.0 - metallic) * f0));
         let r4 = rough.powi(4);
         let shine = if r4 > 0.0 { 2.0 / r4 - 2.0 } else { 1e4 };
+        // The transmitting share of the dielectric part; metal transmits nothing.
+        let t = m
+            .transmission()
+            .map_or(0.0, |t| unit(t.transmission_factor()) * (1.0 - metallic));
+        let (transmittance, ior) = if t > 0.0 {
+            let ior = m.ior().filter(|x| *x > 0.0 && x.is_finite());
+            ((1.0 - ks) * t, ior.unwrap_or(DEFAULT_IOR))
+        } else {
+            (0.0, 1.0)
+        };
         let material = Material {
             color: Vec3::new(unit(base[0]), unit(base[1]), unit(base[2])),
-            kd: 1.0 - ks,
+            kd: (1.0 - ks) * (1.0 - t),
             ks,
             shine: shine.clamp(1.0, 1e4),
-            transmittance: 0.0,
-            ior: 1.0,
+            transmittance,
+            ior,
         };
         let k = self.scene.materials.len() as u32; // one per glTF material at most, + 1
         self.scene.materials.push(material);

@@ -610,6 +610,49 @@ fn material_mapping() {
     }
 }
 
+/// `KHR_materials_transmission` makes the dielectric share a transmitter, refracted by
+/// `KHR_materials_ior` (1.5 without it); metal transmits nothing.
+#[test]
+fn transmission_and_ior() {
+    let good = data_uri(&triangle_bin([0, 1, 2]));
+    let material = |m: serde_json::Value| {
+        let mut v = doc(
+            json!({"byteLength": 80, "uri": good.clone()}),
+            one_node(),
+            json!([0]),
+        );
+        v["materials"][0] = m;
+        v["extensionsUsed"] = json!(["KHR_materials_transmission", "KHR_materials_ior"]);
+        v["extensionsRequired"] = json!(["KHR_materials_transmission"]);
+        ok_value(&v).materials[0]
+    };
+    let smooth = json!({"metallicFactor": 0.0, "roughnessFactor": 0.0});
+    let glass = material(json!({
+        "pbrMetallicRoughness": smooth,
+        "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1.0},
+                       "KHR_materials_ior": {"ior": 1.33}}
+    }));
+    // ks = F0 = 0.04; the rest transmits, nothing is diffuse.
+    assert!((glass.ks - 0.04).abs() < 1e-7, "{glass:?}");
+    assert!(
+        (glass.transmittance - 0.96).abs() < 1e-6 && glass.kd == 0.0,
+        "{glass:?}"
+    );
+    assert_eq!(glass.ior, 1.33);
+    assert!(glass.is_transmitter());
+    let half = material(json!({
+        "pbrMetallicRoughness": smooth,
+        "extensions": {"KHR_materials_transmission": {"transmissionFactor": 0.5}}
+    }));
+    assert_eq!(half.ior, 1.5);
+    assert!((half.transmittance - 0.48).abs() < 1e-6 && (half.kd - 0.48).abs() < 1e-6);
+    let metal = material(json!({
+        "pbrMetallicRoughness": {"metallicFactor": 1.0, "roughnessFactor": 0.0},
+        "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1.0}}
+    }));
+    assert!(!metal.is_transmitter() && metal.ior == 1.0, "{metal:?}");
+}
+
 #[test]
 fn sparse_and_quantized_accessors() {
     // u8 normalised positions: 0 0 0, 255 0 0, 0 255 0 (with padding to 4 bytes per element),

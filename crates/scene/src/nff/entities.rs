@@ -140,11 +140,22 @@ impl Parser<'_> {
             .number_f32(stmt, What::new("the specular weight Ks"))?;
         let shine = self.r.number_f32(stmt, What::new("the Phong exponent"))?;
         let (transmittance, ior) = if self.r.next_is_number() {
-            (
-                self.r.number_f32(stmt, What::new("the transmittance T"))?,
-                self.r
-                    .number_f32(stmt, What::new("the index of refraction"))?,
-            )
+            let t = self.r.number_f32(stmt, What::new("the transmittance T"))?;
+            let ior_line = self.r.lex.peek().map_or(line, |t| t.line);
+            let ior = self
+                .r
+                .number_f32(stmt, What::new("the index of refraction"))?;
+            if t > 0.0 && !(ior > 0.0 && ior.is_finite()) {
+                return Err(self.r.error(
+                    ior_line,
+                    format!(
+                        "expected a positive index of refraction for a transmitting material \
+                         (T = {t}), found {ior}{}",
+                        Reader::context(stmt, ior_line)
+                    ),
+                ));
+            }
+            (t, ior)
         } else {
             (0.0, 1.0)
         };

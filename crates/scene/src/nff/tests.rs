@@ -205,14 +205,33 @@ fn materials_apply_to_the_primitives_after_them() {
 }
 
 #[test]
-fn material_keeps_transmittance_and_ior_and_warns_once() {
+fn material_keeps_transmittance_and_ior_without_warnings() {
     let s = ok("f 1 1 1 0.5 0.5 10 0.9 1.5\nf 1 1 1 0.5 0.5 10 0.2 1.33\ns 0 0 0 1\n");
     assert_eq!(s.materials[0].transmittance, 0.9);
     assert_eq!(s.materials[0].ior, 1.5);
     assert_eq!(s.materials[1].ior, 1.33);
-    assert_eq!(s.warnings.len(), 1);
-    assert!(s.warnings[0].contains("refraction ignored"));
-    assert!(ok("f 1 1 1 1 0 0 0 2\ns 0 0 0 1").warnings.is_empty());
+    assert!(s.materials[0].is_transmitter());
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    // Opaque materials keep whatever index they are written with, 0 included (SPD's `0 0`).
+    let s = ok("f 1 1 1 1 0 0 0 0\ns 0 0 0 1");
+    assert!(s.warnings.is_empty());
+    assert_eq!(
+        (s.materials[0].transmittance, s.materials[0].ior),
+        (0.0, 0.0)
+    );
+    assert!(!s.materials[0].is_transmitter());
+}
+
+#[test]
+fn a_transmitter_needs_a_positive_index_of_refraction() {
+    assert_err("f 1 1 1 1 0 0 0.5 0\n", 1, "positive index of refraction");
+    assert_err("f 1 1 1 1 0 0 0.5 -1.5\n", 1, "found -1.5");
+    let e = parse("s 0 0 0 1\nf 1 1 1 1 0 0 0.5\n0\n", path()).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "scene.nff:3: expected a positive index of refraction for a transmitting material \
+         (T = 0.5), found 0 (in the `f` statement of line 2)"
+    );
 }
 
 #[test]
@@ -679,7 +698,7 @@ fn round_trip_view_background_lights_materials_spheres() {
     assert_eq!(a, b);
     assert_eq!(a.spheres.len(), 4);
     assert_eq!(a.materials.len(), 3);
-    assert_eq!(a.warnings.len(), 1);
+    assert!(a.warnings.is_empty(), "{:?}", a.warnings);
 }
 
 #[test]
@@ -930,14 +949,19 @@ fn statement() -> impl Strategy<Value = String> {
     ];
     let v3 = (num.clone(), num.clone(), num.clone()).prop_map(|(x, y, z)| format!("{x} {y} {z}"));
     prop_oneof![
-        (v3.clone(), radius).prop_map(|(c, r)| format!("s {c} {r}")),
+        (v3.clone(), radius.clone()).prop_map(|(c, r)| format!("s {c} {r}")),
         (v3.clone(), proptest::option::of(v3.clone())).prop_map(|(p, c)| match c {
             Some(c) => format!("l {p} {c}"),
             None => format!("l {p}"),
         }),
         v3.clone().prop_map(|c| format!("b {c}")),
-        (v3.clone(), proptest::collection::vec(num.clone(), 5))
-            .prop_map(|(c, k)| { format!("f {c} {} {} {} {} {}", k[0], k[1], k[2], k[3], k[4]) }),
+        // Any weights; a positive index, which a transmitter (T > 0) needs.
+        (
+            v3.clone(),
+            proptest::collection::vec(num.clone(), 4),
+            radius
+        )
+            .prop_map(|(c, k, ior)| format!("f {c} {} {} {} {} {ior}", k[0], k[1], k[2], k[3])),
         proptest::collection::vec(v3.clone(), 3..7).prop_map(|vs| format!(
             "p {}\n{}",
             vs.len(),

@@ -207,7 +207,7 @@ fn mtl_mapping_and_one_mesh_per_material() {
     assert_eq!(short.shine, DEFAULT_SHINE);
     let (default, _) = by_colour(Material::default().color);
     assert_eq!(default, Material::default());
-    for w in [WARN_TEXTURES, WARN_TRANSMITTANCE, WARN_MTL_REWRITTEN] {
+    for w in [WARN_TEXTURES, WARN_MTL_REWRITTEN] {
         assert!(s.warnings.iter().any(|x| x == w), "{w}: {:?}", s.warnings);
     }
     assert!(s.warnings.iter().any(|w| w.contains("\"nothing\"")));
