@@ -585,10 +585,11 @@ fn run(args: &Args) -> Result<(), Failure> {
             render_s
         );
         eprintln!(
-            "rays {} primary, {} shadow, {} reflection: {} total, {:.2} Mrays/s",
+            "rays {} primary, {} shadow, {} reflection, {} refraction: {} total, {:.2} Mrays/s",
             s.rays.primary,
             s.rays.shadow,
             s.rays.reflection,
+            s.rays.refraction,
             s.rays.total(),
             s.rays.total() as f64 / render_s.max(1e-9) / 1e6
         );

@@ -3,7 +3,8 @@
 //! Shape: `{"scene": {"triangles", "spheres", "lights"}, "accel": {"kind", "build_seconds", ...},
 //! "precision": "f32" | "f64",
 //! "render": {"seconds", "counting_seconds", "width", "height", "spp", "rays": {"primary",
-//! "shadow", "reflection"}, "hits": {...}, "traversal_steps", "intersection_tests"},
+//! "shadow", "reflection", "refraction"}, "hits": {...}, "traversal_steps",
+//! "intersection_tests"},
 //! "memory": {"primitive_bytes", "shading_bytes", "accel_bytes", "bytes_per_primitive"}}`. The accel section takes any
 //! further keys (tree structure figures) through [`AccelSection::extra`].
 
@@ -89,7 +90,10 @@ pub struct RenderSection {
 pub struct Kinds {
     pub primary: u64,
     pub shadow: u64,
+    /// Mirror rays, total internal reflections included.
     pub reflection: u64,
+    /// Rays transmitted through transmitters (0 in scenes without).
+    pub refraction: u64,
 }
 
 impl From<ByKind> for Kinds {
@@ -98,6 +102,7 @@ impl From<ByKind> for Kinds {
             primary: k.primary,
             shadow: k.shadow,
             reflection: k.reflection,
+            refraction: k.refraction,
         }
     }
 }
@@ -156,6 +161,8 @@ mod tests {
         assert_eq!(v["accel"]["nodes"], 7);
         assert_eq!(v["render"]["width"], 4);
         assert_eq!(v["render"]["rays"]["reflection"], 0);
+        assert_eq!(v["render"]["hits"]["refraction"], 0);
+        assert_eq!(v["render"]["rays"].as_object().unwrap().len(), 4);
         assert_eq!(v["render"]["intersection_tests"], 0);
         assert_eq!(v.as_object().unwrap().len(), 5);
         assert_eq!(v["render"]["spp"], 9);

@@ -4,7 +4,8 @@ use crate::stats::RenderStats;
 use glam::Vec3;
 use std::sync::atomic::AtomicBool;
 
-/// Default number of mirror bounces after the primary ray (the paper's "third level").
+/// Default number of bounces (reflections or refractions) after the primary ray (the paper's
+/// "third level").
 pub const DEFAULT_MAX_DEPTH: u32 = 3;
 /// Default tile edge in pixels: 256 pixels per task, small enough to balance two cores on a
 /// 320x240 image, large enough that the per-tile overhead is invisible.
@@ -15,7 +16,8 @@ pub const MAX_TILE_SIZE: u32 = 32;
 /// How to render.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
-    /// Mirror bounces after the primary ray (0: no reflection rays).
+    /// Bounces after the primary ray, each a reflection or a refraction (0: none): the primary
+    /// ray is level 1, so rays go to level `max_depth + 1`.
     pub max_depth: u32,
     /// Ambient term `K`: adds `K Kd C` at every hit (0 by default, like the peers).
     pub ambient: f32,

@@ -6,7 +6,8 @@
 //! - [`Camera`]: pinhole pixel rays with the peers' conventions, or a framing of the scene's
 //!   bounds when the scene has no camera;
 //! - [`Whitted`]: the integrator (hard shadows, Lambert + Phong, mirror reflection), matching
-//!   the peer renderers' shading term for term;
+//!   the peer renderers' shading term for term, and refraction through transmitters (NFF's `T`
+//!   and index of refraction), which the peers ignore;
 //! - [`Film`] and [`render`]: a linear RGB `f32` image rendered in parallel over tiles (2x2
 //!   pixel blocks as ray packets), with [`RenderStats`] (rays and hits by kind), progress
 //!   reports and cancellation through [`Control`]; [`count_work`], a separate pass that traces

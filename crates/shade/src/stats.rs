@@ -10,13 +10,15 @@ pub struct ByKind {
     pub primary: u64,
     /// Any-hit rays toward point lights.
     pub shadow: u64,
-    /// Mirror rays.
+    /// Mirror rays, the total internal reflections at transmitters among them.
     pub reflection: u64,
+    /// Transmitted rays, refracted into or out of a transmitter.
+    pub refraction: u64,
 }
 
 impl ByKind {
     pub fn total(&self) -> u64 {
-        self.primary + self.shadow + self.reflection
+        self.primary + self.shadow + self.reflection + self.refraction
     }
 }
 
@@ -25,6 +27,7 @@ impl AddAssign for ByKind {
         self.primary += o.primary;
         self.shadow += o.shadow;
         self.reflection += o.reflection;
+        self.refraction += o.refraction;
     }
 }
 

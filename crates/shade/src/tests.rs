@@ -454,16 +454,48 @@ fn render_matches_per_pixel_tracing_and_counts_every_tile() {
     assert_eq!(out2.stats.work, RayCounts::default());
 }
 
-/// The render traces 2x2 blocks as ray packets, the counting pass ray by ray: the same pixels,
-/// rays and hits for every accelerator, with blocks cut by odd tile and image edges, and with
-/// several samples per pixel; only the counting pass counts work.
-#[test]
-fn packets_render_what_single_rays_render() {
+/// `small_scene` with mirrors (reflection rays leave the packet) and a third light; with
+/// `glass`, the big sphere and a thin vertical slab of two triangle pairs also transmit.
+fn packet_scene(glass: bool) -> Scene {
     let mut scene = small_scene();
-    // Mirrors (reflection rays leave the packet) and a third light.
     scene.materials[0].ks = 0.3;
     scene.lights.push(light(Vec3::new(0.5, 9.0, -2.0)));
-    let world = World::new(&scene).unwrap();
+    if glass {
+        scene.materials[1].transmittance = 0.6;
+        scene.materials[1].ior = 1.5;
+        scene.materials.push(Material {
+            transmittance: 0.9,
+            ior: 1.33,
+            ..mat(Vec3::ONE, 0.1, 0.1, 50.0)
+        });
+        let pane = |z: f32, up: bool| {
+            let c = [(-1.5, 0.0), (1.5, 0.0), (1.5, 2.5), (-1.5, 2.5)]
+                .map(|(x, y)| Vec3::new(x - 1.0, y, z));
+            let mut q = quad(c, 2);
+            if !up {
+                q.triangles = vec![[0, 2, 1], [0, 3, 2]];
+            }
+            q
+        };
+        scene.meshes.push(pane(2.2, true));
+        scene.meshes.push(pane(2.0, false));
+    }
+    scene
+}
+
+/// The render traces 2x2 blocks as ray packets, the counting pass ray by ray: the same pixels,
+/// rays and hits for every accelerator, with blocks cut by odd tile and image edges, and with
+/// several samples per pixel, with and without transmitters; only the counting pass counts
+/// work.
+#[test]
+fn packets_render_what_single_rays_render() {
+    for glass in [false, true] {
+        packets_render_what_single_rays_render_in(&packet_scene(glass), glass);
+    }
+}
+
+fn packets_render_what_single_rays_render_in(scene: &Scene, glass: bool) {
+    let world = World::new(scene).unwrap();
     let camera = Camera::look_at(
         Vec3::new(0.5, 3.0, 8.0),
         Vec3::new(0.0, 0.5, 0.0),
@@ -483,7 +515,7 @@ fn packets_render_what_single_rays_render() {
             };
             let a = count_work(&world, &accel, &camera, &settings, Control::default()).unwrap();
             let b = render(&world, &accel, &camera, &settings, Control::default()).unwrap();
-            let what = format!("{kind:?}, tile {tile_size}, {spp} spp");
+            let what = format!("{kind:?}, tile {tile_size}, {spp} spp, glass {glass}");
             assert_eq!(a.film, b.film, "{what}");
             assert_eq!(a.stats.rays, b.stats.rays, "{what}");
             assert_eq!(a.stats.hits, b.stats.hits, "{what}");
@@ -491,6 +523,7 @@ fn packets_render_what_single_rays_render() {
                 b.stats.rays.reflection > 0 && b.stats.hits.shadow > 0,
                 "{what}"
             );
+            assert_eq!(b.stats.rays.refraction > 0, glass, "{what}");
             assert_eq!(b.stats.work, RayCounts::default(), "{what}");
             assert!(a.stats.work.intersection_tests > 0, "{what}");
         }

@@ -1,8 +1,35 @@
 //! The Whitted integrator: hard shadows from point lights, Lambert plus Phong, mirror
-//! reflection, following the peers' shading (`embree_whitted.c`, `nff2pov.py`) term for term.
+//! reflection, following the peers' shading (`embree_whitted.c`, `nff2pov.py`) term for term,
+//! and refraction through transmitters (T. Whitted, "An Improved Illumination Model for Shaded
+//! Display", CACM 23(6), 1980), which the peers do not render.
+//!
+//! # The shading model
+//! At a hit, with `n` the shading normal turned toward the ray:
+//!
+//! `I = sum over unshadowed lights of I_l (Kd C (n·L) + Ks max(0, R·L)^shine)
+//!      + ambient Kd C + Ks I(R) + T I(T_dir)`
+//!
+//! the last two terms only below the depth limit. `Ks` weighs the mirror ray and `T` (NFF's
+//! transmittance, "fraction of contribution of the transmitting ray") the transmitted one, each
+//! on its own, as NFF weighs them: nothing couples `Kd`, `Ks` and `T` (NFF does not ask that
+//! they sum to 1), no Fresnel term moves weight between the two rays, and both are white (the
+//! material's colour tints neither). The transmitted direction follows Snell's law with the
+//! material's index: entering where the ray meets the outward side (`d·n_out < 0`, see
+//! [`World::faces_outward`]) with relative index `1 / ior`, leaving elsewhere with `ior`. Past
+//! the critical angle (total internal reflection) no ray is transmitted and `T` goes to the
+//! mirror ray, which is then traced with weight `Ks + T` and counted once, as a reflection
+//! ray: it is the same ray, so tracing it twice would buy nothing. Shadow rays treat
+//! transmitters as opaque, as Whitted's model does: a shadow ray is an any-hit query for
+//! occlusion, and letting light through glass would take the nearest hits along it with
+//! their materials (and still not bend the light, so caustics would be wrong anyway); the SPD
+//! counts its shadow rays this way.
+//!
+//! Depth: the primary ray is level 1 and each reflection or refraction adds one, as in the
+//! SPD's testing procedure; `max_depth` (`--depth`) is the number of levels after the primary
+//! ray, so the SPD's "at most 5 levels" is `--depth 4`.
 
 use super::acc::{Accel, Counter, PrimitiveSet, Query};
-use super::geo::{offset_ray_origin, Hit, Ray, Real, Vec3};
+use super::geo::{offset_ray_origin, offset_ray_origin_through, Hit, Ray, Real, Vec3};
 use super::{Camera, PointLight, SurfacePoint, World};
 use crate::stats::{ByKind, Tally};
 use crate::{Color, Settings};
@@ -103,9 +130,10 @@ impl<'a> Whitted<'a> {
     /// `n`, one shadow ray goes from the offset hit point toward the light, up to (just short
     /// of) its distance; an unoccluded light `I` adds `I (Kd C (n·L) + Ks max(0, R·L)^shine)`,
     /// `R` the view direction reflected about `n` (the specular highlight is white: the light's
-    /// colour, not the material's). Then `ambient Kd C`, and, when `Ks > 0` and fewer than
-    /// `max_depth` bounces were taken, `Ks` times the radiance along `R`. A miss is the
-    /// background colour.
+    /// colour, not the material's). Then `ambient Kd C`, and, when fewer than `max_depth`
+    /// bounces were taken, `Ks` times the radiance along `R` (when `Ks > 0`) and `T` times the
+    /// radiance along the transmitted ray (when `T > 0`; see the module docs for total internal
+    /// reflection). A miss is the background colour.
     ///
     /// Shadow rays first test the light's last occluder on this thread (see `Occluders`),
     /// except when the counter counts work: traversal steps and intersection tests measure the
@@ -114,15 +142,15 @@ impl<'a> Whitted<'a> {
     #[inline]
     pub fn trace<C: Counter>(&self, ray: &Ray, tally: &mut Tally<C>) -> Color {
         if C::COUNTS {
-            return self.radiance(ray, 0, tally, None);
+            return self.radiance(ray, 0, Kind::Primary, tally, None);
         }
         OCCLUDERS.with(|cell| match cell.try_borrow_mut() {
             Ok(mut occ) => {
                 occ.prepare(self.world, self.max_depth);
-                self.radiance(ray, 0, tally, Some(&mut occ.prims))
+                self.radiance(ray, 0, Kind::Primary, tally, Some(&mut occ.prims))
             }
             // Only a trace inside a trace on one thread gets here: no cache then.
-            Err(_) => self.radiance(ray, 0, tally, None),
+            Err(_) => self.radiance(ray, 0, Kind::Primary, tally, None),
         })
     }
 
@@ -130,6 +158,7 @@ impl<'a> Whitted<'a> {
         &self,
         ray: &Ray,
         depth: u32,
+        kind: Kind,
         tally: &mut Tally<C>,
         mut occluders: Option<&mut Vec<u32>>,
     ) -> Color {
@@ -137,7 +166,7 @@ impl<'a> Whitted<'a> {
         let hit = self
             .accel
             .nearest_counted(w, ray, Real::INFINITY, &mut tally.counter);
-        let Some(hit) = count_hit(tally, depth, hit) else {
+        let Some(hit) = count_hit(tally, kind, hit) else {
             return w.background();
         };
         let sh = self.shading(ray, &hit);
@@ -177,7 +206,7 @@ impl<'a> Whitted<'a> {
             }
             color += sh.lit(light, ls.l, ls.ndl);
         }
-        self.ambient_and_mirror(&sh, color, depth, tally, occluders)
+        self.ambient_and_secondary(&sh, color, depth, tally, occluders)
     }
 
     /// The cache slot of light `li` at bounce `depth`.
@@ -200,52 +229,80 @@ impl<'a> Whitted<'a> {
             material: &self.world.materials()[s.material],
             origin: offset_ray_origin(s.position, s.geometric_normal, s.position_error),
             refl: ray.dir - n * (2.0 * ray.dir.dot(n)),
+            prim: hit.prim,
+            dir: ray.dir,
             surface: s,
         }
     }
 
-    /// `color` (the lights' sum) plus the ambient term and, for a mirror below `max_depth`,
-    /// the reflected radiance.
+    /// `color` (the lights' sum) plus the ambient term and, below `max_depth`, the mirror's
+    /// and the transmitter's rays (the module docs give the weights). An opaque material
+    /// (`T <= 0`) takes the mirror branch alone, as a scene without transmitters always does.
     #[inline]
-    pub(super) fn ambient_and_mirror<C: Counter>(
+    pub(super) fn ambient_and_secondary<C: Counter>(
         &self,
         sh: &Shading,
         mut color: Color,
         depth: u32,
         tally: &mut Tally<C>,
-        occluders: Option<&mut Vec<u32>>,
+        mut occluders: Option<&mut Vec<u32>>,
     ) -> Color {
         let m = sh.material;
         if self.ambient != 0.0 {
             color += m.color * (self.ambient * m.kd);
         }
-        if m.ks > 0.0 && depth < self.max_depth {
+        if depth >= self.max_depth {
+            return color;
+        }
+        let mut mirror = m.ks;
+        let mut through = None;
+        if m.is_transmitter() {
+            match sh.transmitted(self.world) {
+                Transmitted::Ray(r) => through = Some(r),
+                Transmitted::TotalInternalReflection => mirror = mirror.max(0.0) + m.transmittance,
+                Transmitted::Nothing => {}
+            }
+        }
+        if mirror > 0.0 {
             let dir = sh.refl.normalize_or_zero();
             if dir != Vec3::ZERO {
                 let r = Ray::new(sh.origin, dir);
-                color += self.radiance(&r, depth + 1, tally, occluders) * m.ks;
+                let cache = occluders.as_deref_mut();
+                color += self.radiance(&r, depth + 1, Kind::Reflection, tally, cache) * mirror;
             }
+        }
+        if let Some(r) = through {
+            color +=
+                self.radiance(&r, depth + 1, Kind::Refraction, tally, occluders) * m.transmittance;
         }
         color
     }
 }
 
-/// Counts a ray at `depth` (0: primary) and its hit.
+/// The kinds of rays traced for their radiance (shadow rays are counted apart).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Kind {
+    Primary,
+    Reflection,
+    Refraction,
+}
+
+/// Counts a ray of `kind` and its hit.
 #[inline]
 pub(super) fn count_hit<C: Counter>(
     tally: &mut Tally<C>,
-    depth: u32,
+    kind: Kind,
     hit: Option<Hit>,
 ) -> Option<Hit> {
-    fn of_kind(k: &mut ByKind, depth: u32) -> &mut u64 {
-        if depth == 0 {
-            &mut k.primary
-        } else {
-            &mut k.reflection
+    fn of_kind(k: &mut ByKind, kind: Kind) -> &mut u64 {
+        match kind {
+            Kind::Primary => &mut k.primary,
+            Kind::Reflection => &mut k.reflection,
+            Kind::Refraction => &mut k.refraction,
         }
     }
-    *of_kind(&mut tally.rays, depth) += 1;
-    *of_kind(&mut tally.hits, depth) += u64::from(hit.is_some());
+    *of_kind(&mut tally.rays, kind) += 1;
+    *of_kind(&mut tally.hits, kind) += u64::from(hit.is_some());
     hit
 }
 
@@ -261,6 +318,22 @@ pub(super) struct Shading<'a> {
     pub(super) origin: Vec3,
     /// The view direction reflected about the shading normal (not normalised).
     pub(super) refl: Vec3,
+    /// The primitive hit.
+    pub(super) prim: u32,
+    /// The direction of the ray that hit (a unit vector).
+    pub(super) dir: Vec3,
+}
+
+/// What a transmitter passes on at a hit ([`Shading::transmitted`]).
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Transmitted {
+    /// The refracted ray, starting on the far side of the surface.
+    Ray(Ray),
+    /// Past the critical angle: everything is reflected.
+    TotalInternalReflection,
+    /// A degenerate frame (a direction that vanished, or one bent back to the incoming side by
+    /// a shading normal): no ray.
+    Nothing,
 }
 
 /// A light as seen from a surface point: its direction `l`, the cosine `n·l`, and the shadow
@@ -278,6 +351,41 @@ struct LightSample {
 pub(super) const AWAY_FROM_PLANE: Real = 16.0 * Real::EPSILON;
 
 impl Shading<'_> {
+    /// The ray refracted through the surface by Snell's law (module docs): relative index
+    /// `eta = 1 / ior` entering, `ior` leaving; with `c = -d·n`, `k = 1 - eta² (1 - c²)` and
+    /// the direction `eta d + (eta c - sqrt k) n` (Snell's law in vector form, as in Pharr,
+    /// Jakob and Humphreys, *Physically Based Rendering* 3rd ed., sec. 8.2), total internal
+    /// reflection when `k < 0`. `n` is the shading normal, or the geometric one where
+    /// the shading normal faces away from the ray. The ray starts at the hit point moved to the
+    /// far side ([`offset_ray_origin_through`]).
+    #[inline]
+    pub(super) fn transmitted(&self, world: &World) -> Transmitted {
+        let s = &self.surface;
+        let ior = self.material.ior as Real;
+        let eta = if world.faces_outward(self.prim, s) {
+            1.0 / ior
+        } else {
+            ior
+        };
+        let d = self.dir;
+        let (n, c) = match -d.dot(s.shading_normal) {
+            c if c > 0.0 => (s.shading_normal, c),
+            _ => (s.geometric_normal, -d.dot(s.geometric_normal)),
+        };
+        let k = 1.0 - eta * eta * (1.0 - c * c);
+        if !(k >= 0.0) {
+            return Transmitted::TotalInternalReflection;
+        }
+        let dir = (d * eta + n * (eta * c - k.sqrt())).normalize_or_zero();
+        // The far side is against the geometric normal; a direction that is not would start
+        // behind a surface it then crosses back.
+        if !(dir.dot(s.geometric_normal) < 0.0) {
+            return Transmitted::Nothing;
+        }
+        let origin = offset_ray_origin_through(s.position, s.geometric_normal, s.position_error);
+        Transmitted::Ray(Ray::new(origin, dir))
+    }
+
     /// The primitive a shadow ray `ray` from here cannot hit, for the any-hit query to skip:
     /// the primitive it leaves, when that is convex toward the geometric normal and the ray
     /// moves away from the tangent plane (its origin is offset to that side, so a triangle's
@@ -338,3 +446,6 @@ impl Shading<'_> {
         light.intensity * (diffuse + Color::splat(spec))
     }
 }
+
+#[cfg(test)]
+mod tests;

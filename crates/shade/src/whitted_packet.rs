@@ -6,7 +6,9 @@ use super::acc::{Counter, LaneMask, PrimitiveSet, Query, LANES};
 use super::geo::{
     lane_vec3s, offset_ray_origin_lanes, vec3_lanes, Hit, Lanes, Ray, RayPacket, Real, Vec3,
 };
-use super::whitted::{count_hit, Shading, AWAY_FROM_PLANE, NO_OCCLUDER, OCCLUDERS, SHADOW_SHORTEN};
+use super::whitted::{
+    count_hit, Kind, Shading, AWAY_FROM_PLANE, NO_OCCLUDER, OCCLUDERS, SHADOW_SHORTEN,
+};
 use super::{Camera, PointLight, SurfacePoint, Whitted};
 use crate::stats::Tally;
 use crate::Color;
@@ -47,6 +49,7 @@ impl<'a> Whitted<'a> {
         let d = packet.dir;
         let twice = Lanes::splat(2.0) * ((d[0] * n[0] + d[1] * n[1]) + d[2] * n[2]);
         let refl = lane_vec3s([0, 1, 2].map(|a| d[a] - n[a] * twice));
+        let dir = lane_vec3s(d);
         let shading = std::array::from_fn(|l| {
             let (s, hit) = (surfaces[l]?, hits[l]?);
             Some(Shading {
@@ -58,6 +61,8 @@ impl<'a> Whitted<'a> {
                 material: &self.world.materials()[s.material],
                 origin: origin[l],
                 refl: refl[l],
+                prim: hit.prim,
+                dir: dir[l],
                 surface: s,
             })
         });
@@ -101,7 +106,8 @@ impl<'a> Whitted<'a> {
 
     /// [`Whitted::trace`] for the lanes of `active` (the others get black), as a packet: the
     /// primary rays, then per light the shadow rays of the lanes it lights, go through the
-    /// accelerator together; mirror rays are traced one by one. Every lane's colour and the
+    /// accelerator together; mirror and transmitted rays are traced one by one, by the scalar
+    /// integrator's own code. Every lane's colour and the
     /// ray and hit tallies are those of [`Whitted::trace`], bit for bit.
     ///
     /// The accelerator's work is not counted (a packet's traversal steps are not a ray's), so
@@ -149,7 +155,7 @@ impl<'a> Whitted<'a> {
             if active >> l & 1 == 0 {
                 continue;
             }
-            match count_hit(tally, 0, hits[l]) {
+            match count_hit(tally, Kind::Primary, hits[l]) {
                 Some(hit) => live[l] = Some(hit),
                 None => color[l] = w.background(),
             }
@@ -230,7 +236,7 @@ impl<'a> Whitted<'a> {
         for l in 0..LANES {
             if let Some(sh) = &shading[l] {
                 color[l] =
-                    self.ambient_and_mirror(sh, color[l], 0, tally, occluders.as_deref_mut());
+                    self.ambient_and_secondary(sh, color[l], 0, tally, occluders.as_deref_mut());
             }
         }
         color

@@ -331,6 +331,25 @@ impl World {
         }
     }
 
+    /// Whether the surface at `s` (on `prim`) faces the ray from outside: its geometric normal,
+    /// turned toward the ray, is the outward one, a triangle's winding normal (counterclockwise
+    /// vertices seen from outside, as NFF writes polygons) or a sphere's radius. A transmitted
+    /// ray enters the material there, and leaves it where this is false. The test compares the
+    /// turned normal with the unturned one, never with the ray, so it agrees with the turn.
+    #[inline]
+    pub fn faces_outward(&self, prim: u32, s: &SurfacePoint) -> bool {
+        match self.triangles.get(prim as usize) {
+            Some(tri) => s.geometric_normal.dot(tri.normal()) > 0.0,
+            None => self.convex_toward_normal(prim, s),
+        }
+    }
+
+    /// Whether any material transmits ([`Material::is_transmitter`]): only then can a ray be
+    /// refracted.
+    pub fn has_transmitters(&self) -> bool {
+        self.materials.iter().any(Material::is_transmitter)
+    }
+
     /// Bytes per primitive of the world and an accelerator that keeps `accel_bytes`:
     /// primitives, shading data and tree over the number of primitives (the figure `--stats`
     /// and the bench report).
