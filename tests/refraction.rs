@@ -129,9 +129,11 @@ fn every_accelerator_refracts_the_same_in_both_precisions() {
     }
 }
 
-/// With only the cube transmitting and no mirror, every reflection ray is a total internal
-/// reflection in the cube; a shallower depth limit casts fewer of both kinds; and f32 and f64
-/// see the same scene (the images differ only where rounding tips a ray across an edge).
+/// With only the cube transmitting and no mirror, every hit on the cube casts a mirror ray
+/// and, unless the reflection is total, a transmitted one: the eye's hits (from outside) cast
+/// both, and deeper the inner faces reflect totally, so reflections outnumber refractions.
+/// f32 and f64 see the same scene (the images differ only where rounding tips a ray across an
+/// edge).
 #[test]
 fn total_internal_reflection_and_the_depth_limit() {
     let text = SCENE
@@ -153,11 +155,15 @@ fn total_internal_reflection_and_the_depth_limit() {
     };
     let (d1, d4) = (run(1), run(4));
     assert_eq!(
-        d1.rays.reflection, 0,
-        "depth 1: no ray reaches an inner face"
+        d1.rays.reflection, d1.rays.refraction,
+        "depth 1: the eye's hits on the cube"
     );
     assert!(d1.rays.refraction > 100, "{:?}", d1.rays);
-    assert!(d4.rays.reflection > 50, "{:?}", d4.rays);
+    assert!(
+        d4.rays.reflection > d4.rays.refraction + 50,
+        "total internal reflections: {:?}",
+        d4.rays
+    );
     assert!(d4.rays.refraction > d1.rays.refraction);
 
     let (a, _) = render(AccelKind::Kd, false, 4);

@@ -1,8 +1,11 @@
-//! The paper's three test scenes (Table 1), generated procedurally and deterministically.
+//! The paper's three test scenes (Table 1), generated procedurally and deterministically, and
+//! two more of the SPD's, built around transmitters.
 //!
 //! Two are Eric Haines' Standard Procedural Databases (SPD), rebuilt from the facts in
 //! `SPD-SCENES.md`: [`balls`] (the sphereflake) and [`tree`] (Aono & Kunii's recursive tree). The
-//! third, [`ships`], is not an SPD scene; it is designed here to the paper's counts.
+//! third, [`ships`], is not an SPD scene; it is designed here to the paper's counts. [`gears`]
+//! and [`mount`] are the SPD's scenes with glass (not in the paper), rebuilt from the facts of
+//! their SPD 3.x generators for the refraction's ray counts.
 //!
 //! | scene | triangles | spheres | lights | generator |
 //! |---|---:|---:|---:|---|
@@ -18,11 +21,15 @@
 use scene::{Camera, Light, Material, Mesh, Scene};
 
 mod balls;
+mod gears;
 mod math;
+mod mount;
 mod ships;
 mod tree;
 
 pub use balls::{balls, balls_sphere_count, BALLS_SIZE_FACTOR, MAX_BALLS_SIZE_FACTOR};
+pub use gears::{gear_triangle_count, gears, GEARS_SIZE_FACTOR, MAX_GEARS_SIZE_FACTOR};
+pub use mount::{mount, MAX_MOUNT_SIZE_FACTOR, MOUNT_SIZE_FACTOR};
 pub use ships::ships;
 pub use tree::{
     tree, tree_branch_count, tree_branches, Branch, MAX_TREE_SIZE_FACTOR, TREE_SIZE_FACTOR,
@@ -138,6 +145,16 @@ fn material(f: [f32; 8]) -> Material {
         shine: f[5],
         transmittance: f[6],
         ior: f[7],
+    }
+}
+
+/// The Phong exponent SPD writes to NFF for a highlight that falls to half at `angle_deg`
+/// degrees off the mirror direction, `ln(1/2) / ln(cos angle)`, and 100000 (a point) for 0.
+fn phong_power(angle_deg: f64) -> f32 {
+    if angle_deg > 0.0 {
+        (0.5f64.ln() / angle_deg.to_radians().cos().ln()) as f32
+    } else {
+        100_000.0
     }
 }
 

@@ -18,7 +18,12 @@
 //! [`World::faces_outward`]) with relative index `1 / ior`, leaving elsewhere with `ior`. Past
 //! the critical angle (total internal reflection) no ray is transmitted and `T` goes to the
 //! mirror ray, which is then traced with weight `Ks + T` and counted once, as a reflection
-//! ray: it is the same ray, so tracing it twice would buy nothing. Shadow rays treat
+//! ray: it is the same ray, so tracing it twice would buy nothing. A transmitter casts its
+//! mirror ray even when `Ks = 0` (weight 0 then, unless reflection is total): a transparent
+//! surface spawns a reflected and a transmitted ray, as in Whitted's model and as the SPD
+//! counts them (its `gears`, whose glass has `Ks = 0`, publishes 47 % more reflected than
+//! refracted rays; without these rays sahara casts 71 % fewer reflected rays than that, with
+//! them it lands within 3 % on all four counts). Shadow rays treat
 //! transmitters as opaque, as Whitted's model does: a shadow ray is an any-hit query for
 //! occlusion, and letting light through glass would take the nearest hits along it with
 //! their materials (and still not bend the light, so caustics would be wrong anyway); the SPD
@@ -131,9 +136,9 @@ impl<'a> Whitted<'a> {
     /// of) its distance; an unoccluded light `I` adds `I (Kd C (n·L) + Ks max(0, R·L)^shine)`,
     /// `R` the view direction reflected about `n` (the specular highlight is white: the light's
     /// colour, not the material's). Then `ambient Kd C`, and, when fewer than `max_depth`
-    /// bounces were taken, `Ks` times the radiance along `R` (when `Ks > 0`) and `T` times the
-    /// radiance along the transmitted ray (when `T > 0`; see the module docs for total internal
-    /// reflection). A miss is the background colour.
+    /// bounces were taken, `Ks` times the radiance along `R` (when `Ks > 0`, or `T > 0`) and `T`
+    /// times the radiance along the transmitted ray (when `T > 0`; see the module docs for
+    /// total internal reflection). A miss is the background colour.
     ///
     /// Shadow rays first test the light's last occluder on this thread (see `Occluders`),
     /// except when the counter counts work: traversal steps and intersection tests measure the
@@ -237,7 +242,8 @@ impl<'a> Whitted<'a> {
 
     /// `color` (the lights' sum) plus the ambient term and, below `max_depth`, the mirror's
     /// and the transmitter's rays (the module docs give the weights). An opaque material
-    /// (`T <= 0`) takes the mirror branch alone, as a scene without transmitters always does.
+    /// (`T <= 0`) takes the mirror branch alone (when `Ks > 0`), as a scene without
+    /// transmitters always does.
     #[inline]
     pub(super) fn ambient_and_secondary<C: Counter>(
         &self,
@@ -255,15 +261,19 @@ impl<'a> Whitted<'a> {
             return color;
         }
         let mut mirror = m.ks;
+        let mut reflect = mirror > 0.0;
         let mut through = None;
         if m.is_transmitter() {
+            // A transmitter casts its mirror ray whatever its Ks (module docs).
+            reflect = true;
+            mirror = mirror.max(0.0);
             match sh.transmitted(self.world) {
                 Transmitted::Ray(r) => through = Some(r),
-                Transmitted::TotalInternalReflection => mirror = mirror.max(0.0) + m.transmittance,
+                Transmitted::TotalInternalReflection => mirror += m.transmittance,
                 Transmitted::Nothing => {}
             }
         }
-        if mirror > 0.0 {
+        if reflect {
             let dir = sh.refl.normalize_or_zero();
             if dir != Vec3::ZERO {
                 let r = Ray::new(sh.origin, dir);

@@ -4,7 +4,7 @@
 use super::super::acc::AccelKind;
 use super::super::geo::vec3_to_f64;
 use super::*;
-use crate::stats::RenderStats;
+use crate::stats::{ByKind, RenderStats};
 use accel::RayCounts;
 use glam::DVec3;
 use scene::{Light, Mesh, Scene, SphereDesc};
@@ -122,7 +122,7 @@ fn sphere_scene(ior: f32) -> Scene {
 
 /// Through the centre of a glass sphere a ray is not bent: it enters and leaves along the
 /// normal, and sees what it would see without the sphere (T = 1), at the cost of two
-/// refraction rays.
+/// refraction rays and the two mirror rays (of weight 0) every transmitter casts.
 #[test]
 fn a_ray_through_the_centre_of_a_glass_sphere_goes_straight() {
     let w = world(&sphere_scene(1.5));
@@ -134,14 +134,16 @@ fn a_ray_through_the_centre_of_a_glass_sphere_goes_straight() {
     assert!(angle(out.dir, eye.dir) < ANGLE_TOL, "{:?}", out.dir);
     assert!(out.origin.z < -1.0, "starts outside: {:?}", out.origin);
 
-    let (c, s) = trace(&w, 3, &eye);
+    let (c, s) = trace(&w, 2, &eye);
     let mut bare = sphere_scene(1.5);
     bare.spheres.clear();
-    let (want, _) = trace(&world(&bare), 3, &eye);
+    let (want, _) = trace(&world(&bare), 2, &eye);
     assert!((c - want).abs().max_element() < 1e-5, "{c:?} vs {want:?}");
     assert!(want.x > 0.1, "the wall is lit: {want:?}");
+    // In, then out to the wall; the mirror rays: back to the sky, and inside to the front.
     assert_eq!((s.rays.refraction, s.hits.refraction), (2, 2));
-    assert_eq!((s.rays.primary, s.rays.reflection), (1, 0));
+    assert_eq!((s.rays.reflection, s.hits.reflection), (2, 1));
+    assert_eq!(s.rays.primary, 1);
 }
 
 /// Off the centre, each refraction obeys Snell's law (`sin i = n sin t` entering, the inverse
@@ -206,12 +208,11 @@ fn a_glass_slab_returns_the_entry_direction() {
             (shift - want).abs() < 1e-4,
             "{ior} {deg}: {shift} against {want}"
         );
-        let (_, s) = trace(&w, 3, &eye);
-        assert_eq!(
-            (s.rays.refraction, s.hits.refraction),
-            (2, 1),
-            "{ior} {deg}"
-        );
+        // In and out (into the sky); the mirror rays: to the sky, and inside to the top.
+        let (_, s) = trace(&w, 2, &eye);
+        let counts =
+            |k: ByKind, h: ByKind| (k.refraction, h.refraction, k.reflection, h.reflection);
+        assert_eq!(counts(s.rays, s.hits), (2, 1, 2, 1), "{ior} {deg}");
     }
 }
 
@@ -304,18 +305,21 @@ fn the_transmitted_radiance_is_weighted_by_t_and_counted_by_level() {
         Vec3::new(-0.1, 0.05, -1.0).normalize(),
     );
     for t in [1.0, 0.5, 0.25] {
-        let (c, s) = trace(&world(&scene(t)), 3, &eye);
+        let (c, s) = trace(&world(&scene(t)), 2, &eye);
         // Twice through a surface: T².
         let want = bg * (t * t);
         assert!((c - want).abs().max_element() < 1e-6, "T {t}: {c:?}");
         assert_eq!(s.rays.refraction, 2);
     }
     let w = world(&scene(1.0));
-    for (depth, refractions) in [(0, 0), (1, 1), (2, 2), (5, 2)] {
+    // Each level one more of each: out of the slab, or (after an inner reflection of weight 0)
+    // out of it again.
+    for depth in [0, 1, 2, 5] {
         let (c, s) = trace(&w, depth, &eye);
-        assert_eq!(s.rays.refraction, refractions, "depth {depth}");
+        assert_eq!(s.rays.refraction, u64::from(depth), "depth {depth}");
+        assert_eq!(s.rays.reflection, u64::from(depth), "depth {depth}");
         // Stopped inside the glass: its own (black) shading, not the background.
-        assert_eq!(c == bg, refractions == 2, "depth {depth}");
+        assert_eq!(c == bg, depth >= 2, "depth {depth}");
     }
 }
 
