@@ -23,11 +23,10 @@
 //! surface spawns a reflected and a transmitted ray, as in Whitted's model and as the SPD
 //! counts them (its `gears`, whose glass has `Ks = 0`, publishes 47 % more reflected than
 //! refracted rays; without these rays sahara casts 71 % fewer reflected rays than that, with
-//! them it lands within 3 % on all four counts). Shadow rays treat
-//! transmitters as opaque, as Whitted's model does: a shadow ray is an any-hit query for
-//! occlusion, and letting light through glass would take the nearest hits along it with
-//! their materials (and still not bend the light, so caustics would be wrong anyway); the SPD
-//! counts its shadow rays this way.
+//! them it lands within 3 % on all four counts). Shadow rays treat transmitters as opaque, as
+//! Whitted's model does: a shadow ray is an any-hit query for occlusion, and letting light
+//! through glass would take the nearest hits along it with their materials (and still not bend
+//! the light, so caustics would be wrong anyway); the SPD counts its shadow rays this way.
 //!
 //! Depth: the primary ray is level 1 and each reflection or refraction adds one, as in the
 //! SPD's testing procedure; `max_depth` (`--depth`) is the number of levels after the primary
