@@ -213,6 +213,33 @@ fn mtl_mapping_and_one_mesh_per_material() {
     assert!(s.warnings.iter().any(|w| w.contains("\"nothing\"")));
 }
 
+/// Glass is `d` (or `Tr`) with `Ni`; `Tf`, which exporters write on opaque materials too, is
+/// not read.
+#[test]
+fn transparency_comes_from_dissolve_and_ni_not_tf() {
+    const GLASS: &str = "newmtl glass\nKd 1 1 1\nd 0\nNi 1.45\nTf 0.9 1 0.9\n\
+                         newmtl tr\nKd 1 1 1\nTr 0.6\n\
+                         newmtl opaque\nKd 1 0 0\nd 1\nNi 1.5\nTf 1 1 1\n";
+    let lib = |name: &Path| match name.to_str() {
+        Some("glass.mtl") => Ok(GLASS.as_bytes().to_vec()),
+        _ => Err("not found".to_owned()),
+    };
+    let text = format!(
+        "mtllib glass.mtl\n{QUAD}usemtl glass\nf 1 2 3\nusemtl tr\nf 1 3 4\n\
+         usemtl opaque\nf 2 3 4\n"
+    );
+    let s = ok_with(&text, &lib);
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    let by_order = |i: usize| s.materials[s.meshes[i].material as usize];
+    let (glass, tr, opaque) = (by_order(0), by_order(1), by_order(2));
+    assert_eq!((glass.transmittance, glass.ior), (1.0, 1.45));
+    assert!(
+        (tr.transmittance - 0.6).abs() < 1e-6 && tr.ior == 1.0,
+        "{tr:?}"
+    );
+    assert!(!opaque.is_transmitter(), "{opaque:?}");
+}
+
 #[test]
 fn missing_or_broken_libraries_are_warnings() {
     let s = ok(&format!("mtllib gone.mtl\nusemtl red\n{QUAD}f 1 2 3\n"));
