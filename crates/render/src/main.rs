@@ -118,7 +118,7 @@ struct Args {
     /// outside the model's folder (absolute paths, `..`, symbolic links leading out).
     #[arg(long)]
     allow_outside_uris: bool,
-    /// Mirror bounces after the primary ray.
+    /// Bounces (reflections or refractions) after the primary ray.
     #[arg(long, default_value_t = shade::DEFAULT_MAX_DEPTH,
           value_parser = clap::value_parser!(u32).range(0..=MAX_DEPTH as i64))]
     depth: u32,
