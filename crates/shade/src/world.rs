@@ -344,12 +344,6 @@ impl World {
         }
     }
 
-    /// Whether any material transmits ([`Material::is_transmitter`]): only then can a ray be
-    /// refracted.
-    pub fn has_transmitters(&self) -> bool {
-        self.materials.iter().any(Material::is_transmitter)
-    }
-
     /// Bytes per primitive of the world and an accelerator that keeps `accel_bytes`:
     /// primitives, shading data and tree over the number of primitives (the figure `--stats`
     /// and the bench report).
