@@ -6,6 +6,7 @@
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod precision;
 mod scaling;
 mod scenes;
 mod tradeoff;
@@ -32,6 +33,9 @@ enum Command {
     /// Sweeps the speed/accuracy knobs and reports time against image error, plus the extremes
     /// report; writes target/bench/tradeoff.{md,json,png}; `--quick` runs it small.
     Tradeoff(tradeoff::Args),
+    /// Decides the f32 and f64 images of balls pixel by pixel with a double-double oracle and
+    /// says what parts them; writes target/precision/precision.{md,json}; `--quick` runs it small.
+    Precision(precision::Args),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -40,5 +44,6 @@ fn main() -> anyhow::Result<()> {
         Command::Scenes(args) => scenes::run(&args),
         Command::Bench(args) => bench::run(&args),
         Command::Tradeoff(args) => tradeoff::run(&args),
+        Command::Precision(args) => precision::run(&args),
     }
 }

@@ -31,7 +31,7 @@
 
 mod config;
 mod measure;
-mod metrics;
+pub(crate) mod metrics;
 mod plot;
 mod precision;
 mod report;
