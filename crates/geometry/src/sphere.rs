@@ -1,7 +1,7 @@
 //! The analytic sphere, [`Sphere`]: the precise ray/sphere test of Ray Tracing Gems, ch. 7, and
 //! its bounds as a [`Primitive`].
 
-use super::{Aabb, PrimHit, Primitive, Ray, Real, Vec3};
+use super::{vec3_from_f64, vec3_to_f64, Aabb, PrimHit, Primitive, Ray, Real, Vec3};
 
 /// An analytic sphere (16 bytes in f32).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,6 +59,47 @@ impl Sphere {
         };
         let t = if t0 > 0.0 { t0 } else { t1 };
         (t > 0.0 && t <= t_max).then_some(PrimHit { t, u: 0.0, v: 0.0 })
+    }
+}
+
+impl Sphere {
+    /// The unit normal (pointing out of the sphere) at the hit `t` of `ray`, from the sphere's
+    /// and the ray's own coordinates in f64.
+    ///
+    /// # Numerical robustness
+    /// Normalising `ray.at(t) - center` in the build's precision carries the rounding of `t`,
+    /// of the origin plus `t d` and of the difference, at the magnitude of the coordinates
+    /// (about `ulp(|o|) + t ulp(1)`), into the normal divided by the radius: for the
+    /// sphereflake's smallest spheres (radius 7e-4 seen from 3 units) some 3e-4 radians in f32,
+    /// which mirror rays between neighbouring spheres then amplify bounce after bounce. Here
+    /// the root is solved again in f64 with the precise test's formulas (`f = o - c` is exact
+    /// in f64 for f32 coordinates), the root nearer to `t` kept, and the normal
+    /// `(f + t d) / |f + t d|` rounded once: its error is a rounding of the normal itself.
+    /// In the f64 build it is the same computation in the same precision.
+    pub fn normal_at(&self, ray: &Ray, t: Real) -> Vec3 {
+        let (c, o, d) = (
+            vec3_to_f64(self.center),
+            vec3_to_f64(ray.origin),
+            vec3_to_f64(ray.dir),
+        );
+        let (r, t) = (f64::from(self.radius), f64::from(t));
+        let f = o - c;
+        let a = d.dot(d);
+        let b = -f.dot(d);
+        let l = f + d * (b / a);
+        let disc = (r * r - l.dot(l)).max(0.0);
+        let q = b + (a * disc).sqrt().copysign(b);
+        let t = if q == 0.0 {
+            b / a
+        } else {
+            let (x, y) = ((f.dot(f) - r * r) / q, q / a);
+            if (x - t).abs() <= (y - t).abs() {
+                x
+            } else {
+                y
+            }
+        };
+        vec3_from_f64((f + d * t).normalize_or_zero())
     }
 }
 
@@ -148,6 +189,37 @@ mod tests {
         assert!(s.intersect_precise(&r, Real::INFINITY).is_none());
         let r = Ray::new(Vec3::new(-3.0, 0.0, 0.0), Vec3::X);
         assert!(s.intersect_precise(&r, 1.5).is_none());
+    }
+
+    #[test]
+    fn the_normal_of_a_small_sphere_seen_from_afar_is_exact_to_a_rounding() {
+        // One of the sphereflake's smallest spheres seen from its camera.
+        let s = Sphere::new(Vec3::new(0.4813554, 0.4794154, 0.5706744), 0.000_685_871);
+        let o = Vec3::new(2.1, 1.3, 1.7);
+        for k in 0..16 {
+            // Aim at points spread over the visible cap.
+            let a = k as Real * 0.39;
+            let aim = s.center + Vec3::new(a.cos(), a.sin(), 0.3) * (0.6 * s.radius);
+            let ray = Ray::new(o, (aim - o).normalize());
+            let h = s.intersect_precise(&ray, Real::INFINITY).expect("hit");
+            let n = s.normal_at(&ray, h.t);
+            // The exact normal, from the same inputs in f64 (exact enough for either build).
+            let (c, ro, d) = (
+                vec3_to_f64(s.center),
+                vec3_to_f64(ray.origin),
+                vec3_to_f64(ray.dir),
+            );
+            let f = ro - c;
+            let (b, r) = (-f.dot(d) / d.dot(d), f64::from(s.radius));
+            let l = f + d * b;
+            let t = b - ((r * r - l.dot(l)) / d.dot(d)).sqrt();
+            let exact = (f + d * t).normalize();
+            let err = (vec3_to_f64(n) - exact).length();
+            // A few roundings of the normal, plus what f64 itself reaches here (its epsilon
+            // times distance over radius, 1e-12: the whole error in the f64 build).
+            let tol = 4.0 * f64::from(Real::EPSILON) + 1e-10;
+            assert!(err <= tol, "ray {k}: normal off by {err}");
+        }
     }
 
     proptest! {
