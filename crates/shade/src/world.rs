@@ -367,7 +367,7 @@ impl World {
             )
         } else {
             let s = &self.spheres[(hit.prim - t_count) as usize];
-            let ng = (ray.at(hit.t) - s.center).normalize_or_zero();
+            let ng = s.normal_at(ray, hit.t);
             let magnitude = s.center.abs().max_element() + s.radius;
             (s.center + ng * s.radius, magnitude, (ng, ng))
         };
