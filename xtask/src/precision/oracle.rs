@@ -9,7 +9,15 @@
 //! the ray (or the shadow segment) to its surface, a hit sphere's how deep the ray passes
 //! inside it, the nearest hit's also the gap to the next hit along the ray; a light's side is
 //! decided by its distance from the tangent plane. Margins are capped at the candidate
-//! search's margin ([`Oracle::margin`]).
+//! search's margin ([`Oracle::margin`], 1e-4 of the scene's extent).
+//!
+//! Each decision also carries a tolerance: a first-order bound on how far rounding the scene
+//! to f32 moves the ray and the surfaces there, the unit roundoff times each coordinate's
+//! magnitude carried along the ray tree: a ray's position error grows by its direction error
+//! over the distance travelled, divided by the cosine at the surface it meets, plus that
+//! surface's own rounding; a sphere turns a position error `e` into a normal error `e / r`
+//! and the mirror ray's direction error grows by twice that. A decision whose margin is below
+//! its tolerance is decided by less than the scene's own rounding.
 //!
 //! The scene is the one given (the NFF's decimals as f64, which stand in for the exact scene:
 //! their rounding is 2^-53 relative, far below any decision that matters here), or that scene
@@ -30,6 +38,8 @@ const SHADOW_SHORTEN: f64 = 1e-5;
 pub struct Decision {
     pub event: Event,
     pub margin: f64,
+    /// The first-order bound of the scene's f32 rounding at this decision (see above).
+    pub tolerance: f64,
 }
 
 /// A pixel's colour and ray tree as the oracle sees them.
@@ -57,7 +67,17 @@ pub struct Oracle {
     pub margin: f64,
     camera: DdCamera,
     max_depth: u32,
+    /// Per primitive, how far rounding to f32 moves it: `u sqrt 3` times its largest
+    /// coordinate magnitude (a sphere's centre plus radius).
+    rounding: Vec<f64>,
+    /// The largest of `rounding`, for occluders.
+    max_rounding: f64,
+    /// The camera's position and direction errors from rounding its points.
+    camera_errors: (f64, f64),
 }
+
+/// f32's unit roundoff.
+const U32: f64 = f32::EPSILON as f64 * 0.5;
 
 struct DdCamera {
     origin: D3,
@@ -132,7 +152,26 @@ impl Oracle {
             m.max(b.min.abs().max_element())
                 .max(b.max.abs().max_element())
         });
-        let margin = 1e-6 * extent.max(1e-300);
+        let margin = 1e-4 * extent.max(1e-300);
+        let rounding: Vec<f64> = prims
+            .iter()
+            .map(|p| {
+                let m = match *p {
+                    Prim::Triangle(v) => v[0].abs().max(v[1].abs()).max(v[2].abs()).max_element(),
+                    Prim::Sphere(c, r) => c.abs().max_element() + r.abs(),
+                };
+                U32 * 3f64.sqrt() * m
+            })
+            .collect();
+        let max_rounding = rounding.iter().copied().fold(0.0, f64::max);
+        let camera_errors = {
+            let (f, a) = (cam.from.abs().max_element(), cam.at.abs().max_element());
+            let e = U32 * 3f64.sqrt();
+            (
+                e * f,
+                e * (f + a) / (cam.at - cam.from).length().max(1e-300),
+            )
+        };
         let mut materials = scene.materials.clone();
         if materials.is_empty() {
             materials.push(Material::default());
@@ -179,6 +218,9 @@ impl Oracle {
             margin,
             camera,
             max_depth,
+            rounding,
+            max_rounding,
+            camera_errors,
         })
     }
 
@@ -189,25 +231,30 @@ impl Oracle {
         let v = (dd(1.0) - div(dd(2.0 * (f64::from(y) + 0.5)), dd(f64::from(c.height)))) * c.half_h;
         let d = (c.fwd + c.right * u + c.up * v).normalize();
         let mut out = Traced::default();
-        out.color = self.radiance(c.origin, d, None, 0, &mut out.tree);
+        let (ep, ed) = self.camera_errors;
+        out.color = self.radiance(c.origin, d, None, 0, (ep, ed), &mut out.tree);
         out
     }
 
+    /// The radiance along `o + t d` leaving `from`; `(ep, ed)` are the ray's position and
+    /// direction errors (first order) from the scene's rounding.
     fn radiance(
         &self,
         o: D3,
         d: D3,
         from: Option<u32>,
         depth: u32,
+        (ep, ed): (f64, f64),
         tree: &mut Vec<Decision>,
     ) -> Color {
-        let (hit, margin) = self.nearest(o, d, from);
+        let (hit, margin, (along, decider)) = self.nearest(o, d, from);
         tree.push(Decision {
             event: Event::Hit {
                 depth: depth as u8,
                 prim: hit.map(|h| h.0),
             },
             margin,
+            tolerance: ep + along * ed + decider.map_or(0.0, |i| self.rounding[i as usize]),
         });
         let Some((prim, t)) = hit else {
             return self.background;
@@ -227,6 +274,13 @@ impl Oracle {
         if n.dot(d) > 0.0 {
             n = -n;
         }
+        // The hit point's and the normal's errors.
+        let cos = n.dot(d).hi().abs().max(1e-9);
+        let eh = (ep + t.hi() * ed) / cos + self.rounding[prim as usize];
+        let en = match self.prims[prim as usize] {
+            Prim::Sphere(_, r) => eh / r.abs(),
+            Prim::Triangle(_) => 0.0,
+        };
         let m = &self.materials[self.material_of[prim as usize] as usize];
         let refl = (d - n * (dd(2.0) * d.dot(n))).normalize();
         let mut color = Color::ZERO;
@@ -236,6 +290,7 @@ impl Oracle {
             let l = to * div(dd(1.0), dist);
             let ndl = n.dot(l);
             let side_margin = (ndl * dist).hi().abs();
+            let side_tolerance = en * dist.hi() + eh + self.max_rounding;
             let event = |state| Event::Light {
                 depth: depth as u8,
                 light: li as u8,
@@ -245,6 +300,7 @@ impl Oracle {
                 tree.push(Decision {
                     event: event(LightState::Back),
                     margin: side_margin.min(self.margin),
+                    tolerance: side_tolerance,
                 });
                 continue;
             }
@@ -257,6 +313,7 @@ impl Oracle {
             tree.push(Decision {
                 event: event(state),
                 margin: margin.min(side_margin).min(self.margin),
+                tolerance: (2.0 * eh + self.max_rounding).max(side_tolerance),
             });
             if blocked {
                 continue;
@@ -273,17 +330,25 @@ impl Oracle {
             color += intensity * (diffuse + Color::splat(spec));
         }
         if m.ks > 0.0 && depth < self.max_depth {
-            color += self.radiance(p, refl, Some(prim), depth + 1, tree) * m.ks;
+            let errors = (eh, ed + 2.0 * en);
+            color += self.radiance(p, refl, Some(prim), depth + 1, errors, tree) * m.ks;
         }
         color
     }
 
     /// The nearest hit `(prim, t)` of the ray `o + t d` (`d` a unit vector) leaving primitive
-    /// `from` (none for a primary ray), and the decision's margin.
-    fn nearest(&self, o: D3, d: D3, from: Option<u32>) -> (Option<(u32, Dd)>, f64) {
+    /// `from` (none for a primary ray), the decision's margin, and where along the ray and
+    /// at which primitive that margin is taken.
+    #[allow(clippy::type_complexity)]
+    fn nearest(
+        &self,
+        o: D3,
+        d: D3,
+        from: Option<u32>,
+    ) -> (Option<(u32, Dd)>, f64, (f64, Option<u32>)) {
         // Every candidate's answer: (prim, entry t if hit ahead, margin of a miss or depth of
-        // a hit).
-        let mut seen: Vec<(u32, Option<Dd>, f64)> = Vec::new();
+        // a hit, where along the ray).
+        let mut seen: Vec<(u32, Option<Dd>, f64, f64)> = Vec::new();
         self.bvh.candidates(o.hi(), d.hi(), f64::INFINITY, |i| {
             if let Some(a) = self.ray_answer(i, o, d, from) {
                 seen.push(a);
@@ -291,11 +356,12 @@ impl Oracle {
         });
         let best = seen
             .iter()
-            .filter_map(|&(i, t, _)| t.map(|t| (i, t)))
+            .filter_map(|&(i, t, _, _)| t.map(|t| (i, t)))
             .min_by(|a, b| a.1.partial_cmp(&b.1).unwrap().then(a.0.cmp(&b.0)));
         let mut margin = self.margin;
-        for &(i, t, m) in &seen {
-            margin = margin.min(match (best, t) {
+        let mut at = (best.map_or(0.0, |b| b.1.hi()), None);
+        for &(i, t, m, along) in &seen {
+            let here = match (best, t) {
                 // The nearest: how deep the ray passes inside it.
                 (Some((b, _)), Some(_)) if b == i => m,
                 // Another hit: how far behind the nearest.
@@ -303,21 +369,26 @@ impl Oracle {
                 // A miss: how far the ray passes from it.
                 (_, None) => m,
                 (None, Some(_)) => unreachable!("a hit without a nearest hit"),
-            });
+            };
+            if here < margin {
+                margin = here;
+                at = (along, Some(i));
+            }
         }
-        (best, margin)
+        (best, margin, at)
     }
 
     /// Candidate `i` against the ray `o + t d` leaving `from`: `(i, entry t when hit at t > 0,
-    /// margin)`, or `None` for a primitive the ray cannot decide on (the one it leaves, a
+    /// margin, the t where the margin is taken)`, or `None` for a primitive the ray cannot decide on (the one it leaves, a
     /// triangle in whose plane it starts or that it runs parallel to, a sphere behind it).
+    #[allow(clippy::type_complexity)]
     fn ray_answer(
         &self,
         i: u32,
         o: D3,
         d: D3,
         from: Option<u32>,
-    ) -> Option<(u32, Option<Dd>, f64)> {
+    ) -> Option<(u32, Option<Dd>, f64, f64)> {
         match self.prims[i as usize] {
             Prim::Sphere(c, r) => {
                 let f = o - D3::of(c);
@@ -326,20 +397,20 @@ impl Oracle {
                 let c0 = f.dot(f) - r * r;
                 if Some(i) == from {
                     // On its surface: the far root 2b when the ray goes in.
-                    return (b > 0.0).then_some((i, Some(dd(2.0) * b), f64::INFINITY));
+                    return (b > 0.0).then_some((i, Some(dd(2.0) * b), f64::INFINITY, 0.0));
                 }
                 if c0 > 0.0 && b <= 0.0 {
                     // Outside, moving away: the margin is the distance from the origin.
-                    return Some((i, None, (f.length() - r).hi()));
+                    return Some((i, None, (f.length() - r).hi(), 0.0));
                 }
                 let l = f + d * b;
                 let dist = l.length();
                 if dist > r {
-                    return Some((i, None, (dist - r).hi()));
+                    return Some((i, None, (dist - r).hi(), b.hi()));
                 }
                 let h = (r * r - l.dot(l)).sqrt();
                 let t = if c0 > 0.0 { div(c0, b + h) } else { b + h };
-                Some((i, (t > 0.0).then_some(t), (r - dist).hi()))
+                Some((i, (t > 0.0).then_some(t), (r - dist).hi(), t.hi().max(0.0)))
             }
             Prim::Triangle(v) => {
                 if Some(i) == from {
@@ -359,7 +430,7 @@ impl Oracle {
                 }
                 let p = o + d * t;
                 let inside = edge_distance(&[a, b, c], n, nn, p);
-                Some((i, (inside >= 0.0).then_some(t), inside.abs()))
+                Some((i, (inside >= 0.0).then_some(t), inside.abs(), t.hi()))
             }
         }
     }

@@ -34,7 +34,7 @@ pub struct Args {
 }
 
 /// Pixel bins of the oracle's margin at a decision (lengths, upper bounds).
-pub const MARGIN_BINS: [f64; 4] = [1e-9, 1e-8, 1e-7, 1e-6];
+pub const MARGIN_BINS: [f64; 4] = [1e-7, 1e-6, 1e-5, 1e-4];
 
 /// Two images compared.
 #[derive(Clone, Debug, Serialize, PartialEq)]
@@ -66,6 +66,10 @@ pub struct ClassRow {
     /// renders earlier; none for [`Divergence::None`].
     pub margins: [usize; 5],
     pub oracle_parts_earlier: usize,
+    /// Pixels with a decision, up to the one where the renders part (the whole tree when none
+    /// does), whose oracle margin is below its tolerance: decided by less than the scene's own
+    /// rounding.
+    pub below_rounding: usize,
 }
 
 /// Everything the study measured.
@@ -83,6 +87,8 @@ pub struct Study {
     pub scene_rounding: f64,
     /// The f32 renderer's ray offset at the scene's typical magnitude (8 epsilons of it).
     pub f32_offset: f64,
+    /// Share of all pixels with a decision whose margin is below its tolerance.
+    pub ill_conditioned: f64,
     pub seconds: f64,
 }
 
@@ -176,6 +182,15 @@ pub fn study(size_factor: u32, size: u32) -> Result<Study> {
         pair("oracle of the f32 scene / oracle", &c32, &c64),
     ];
 
+    // A margin at the search's cap is only a lower bound: never below a tolerance.
+    let cap = oracle_cap(&scene)?;
+    let below = |t: &Traced, upto: usize| {
+        t.tree[..(upto + 1).min(t.tree.len())]
+            .iter()
+            .any(|d| d.margin < cap && d.margin < d.tolerance)
+    };
+    let ill_conditioned =
+        o64.iter().filter(|t| below(t, usize::MAX - 1)).count() as f64 / n.max(1) as f64;
     let mut classes: BTreeMap<Divergence, ClassRow> = BTreeMap::new();
     for i in over_levels(&r32, &r64, 2) {
         let (k, class) = first_divergence(&e32[i].1, &e64[i].1);
@@ -188,6 +203,12 @@ pub fn study(size_factor: u32, size: u32) -> Result<Study> {
         row.f64_right += usize::from(close(r64[i], c64[i]));
         row.f32_right_on_its_scene += usize::from(close(r32[i], c32[i]));
         row.oracles_apart += usize::from(!close(c32[i], c64[i]));
+        let upto = if class == Divergence::None {
+            usize::MAX - 1
+        } else {
+            k
+        };
+        row.below_rounding += usize::from(below(&o64[i], upto));
         if class == Divergence::None {
             // No decision parts the renders: there is no margin to take.
             continue;
@@ -216,8 +237,14 @@ pub fn study(size_factor: u32, size: u32) -> Result<Study> {
         classes: classes.into_values().collect(),
         scene_rounding: magnitude * f64::from(f32::EPSILON) * 0.5,
         f32_offset: 8.0 * f64::from(f32::EPSILON) * typical_magnitude(&scene),
+        ill_conditioned,
         seconds: t0.elapsed().as_secs_f64(),
     })
+}
+
+/// The oracle's candidate margin for `scene` (its cap on margins).
+fn oracle_cap(scene: &Scene) -> Result<f64> {
+    Ok(Oracle::new(scene, false, 1, 1, 0)?.margin)
 }
 
 /// The median over spheres of `|centre|max + radius`, the magnitude the f32 offset scales with.
@@ -272,16 +299,16 @@ pub fn markdown(s: &Study) -> String {
     );
     let _ = writeln!(
         out,
-        "| first difference | pixels | f32 right | f64 right | f32 right on its scene | oracles apart | <1e-9 | 1e-9..1e-8 | 1e-8..1e-7 | 1e-7..1e-6 | >=1e-6 | oracle parts earlier |"
+        "| first difference | pixels | f32 right | f64 right | f32 right on its scene | oracles apart | <1e-7 | 1e-7..1e-6 | 1e-6..1e-5 | 1e-5..1e-4 | >=1e-4 | oracle parts earlier | below the scene's rounding |"
     );
     let _ = writeln!(
         out,
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     for r in &s.classes {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.class,
             r.pixels,
             r.f32_right,
@@ -293,9 +320,20 @@ pub fn markdown(s: &Study) -> String {
             r.margins[2],
             r.margins[3],
             r.margins[4],
-            r.oracle_parts_earlier
+            r.oracle_parts_earlier,
+            r.below_rounding
         );
     }
+    let (pixels, below) = s
+        .classes
+        .iter()
+        .fold((0, 0), |(p, b), r| (p + r.pixels, b + r.below_rounding));
+    let _ = writeln!(
+        out,
+        "\n{below} of the {pixels} pixels are decided by less than the scene's rounding (a \
+         decision's margin below its first-order tolerance); of all pixels, {}.",
+        pct(s.ill_conditioned)
+    );
     out
 }
 
