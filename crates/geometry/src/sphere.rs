@@ -72,10 +72,12 @@ impl Sphere {
     /// (about `ulp(|o|) + t ulp(1)`), into the normal divided by the radius: for the
     /// sphereflake's smallest spheres (radius 7e-4 seen from 3 units) some 3e-4 radians in f32,
     /// which mirror rays between neighbouring spheres then amplify bounce after bounce. Here
-    /// the root is solved again in f64 with the precise test's formulas (`f = o - c` is exact
-    /// in f64 for f32 coordinates), the root nearer to `t` kept, and the normal
-    /// `(f + t d) / |f + t d|` rounded once: its error is a rounding of the normal itself.
-    /// In the f64 build it is the same computation in the same precision.
+    /// `f = o - c` is formed in f64 (exact for f32 coordinates), the root `t` is refined by one
+    /// Newton step on `|f + t d|² - r²` in f64 (the f32 root's relative error of about 1e-7
+    /// becomes about 1e-14), and the normal `(f + t d) / |f + t d|` is rounded once: its error
+    /// is a rounding of the normal itself. A step larger than the radius (a ray that grazes
+    /// the sphere, where the derivative vanishes) is not taken. In the f64 build it is the
+    /// same computation in the same precision.
     pub fn normal_at(&self, ray: &Ray, t: Real) -> Vec3 {
         let (c, o, d) = (
             vec3_to_f64(self.center),
@@ -84,22 +86,14 @@ impl Sphere {
         );
         let (r, t) = (f64::from(self.radius), f64::from(t));
         let f = o - c;
-        let a = d.dot(d);
-        let b = -f.dot(d);
-        let l = f + d * (b / a);
-        let disc = (r * r - l.dot(l)).max(0.0);
-        let q = b + (a * disc).sqrt().copysign(b);
-        let t = if q == 0.0 {
-            b / a
+        let p = f + d * t;
+        let step = (p.dot(p) - r * r) / (2.0 * d.dot(p));
+        let p = if step.abs() <= r.abs() {
+            f + d * (t - step)
         } else {
-            let (x, y) = ((f.dot(f) - r * r) / q, q / a);
-            if (x - t).abs() <= (y - t).abs() {
-                x
-            } else {
-                y
-            }
+            p
         };
-        vec3_from_f64((f + d * t).normalize_or_zero())
+        vec3_from_f64(p.normalize_or_zero())
     }
 }
 
