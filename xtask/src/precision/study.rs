@@ -283,7 +283,7 @@ pub fn markdown(s: &Study) -> String {
     for p in &s.pairs {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {:.3} |",
+            "| {} | {} | {} | {:.2e} |",
             p.name,
             pct(p.differ),
             pct(p.over_2_levels),
