@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 mod bench;
 mod exr_pixels;
+mod precision;
 mod scaling;
 mod scenes;
 mod tradeoff;
@@ -36,6 +37,9 @@ enum Command {
     /// Writes an OpenEXR file's windows, channels and sample bits to standard output as one
     /// canonical stream, for `cmp` and `sha256sum` (the render farm's identity checks).
     ExrPixels(exr_pixels::Args),
+    /// Decides the f32 and f64 images of balls pixel by pixel with a double-double oracle and
+    /// says what parts them; writes target/precision/precision.{md,json}; `--quick` runs it small.
+    Precision(precision::Args),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -45,5 +49,6 @@ fn main() -> anyhow::Result<()> {
         Command::Bench(args) => bench::run(&args),
         Command::Tradeoff(args) => tradeoff::run(&args),
         Command::ExrPixels(args) => exr_pixels::run(&args),
+        Command::Precision(args) => precision::run(&args),
     }
 }

@@ -1,7 +1,7 @@
 //! The analytic sphere, [`Sphere`]: the precise ray/sphere test of Ray Tracing Gems, ch. 7, and
 //! its bounds as a [`Primitive`].
 
-use super::{Aabb, PrimHit, Primitive, Ray, Real, Vec3};
+use super::{vec3_from_f64, vec3_to_f64, Aabb, PrimHit, Primitive, Ray, Real, Vec3};
 
 /// An analytic sphere (16 bytes in f32).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,6 +59,41 @@ impl Sphere {
         };
         let t = if t0 > 0.0 { t0 } else { t1 };
         (t > 0.0 && t <= t_max).then_some(PrimHit { t, u: 0.0, v: 0.0 })
+    }
+}
+
+impl Sphere {
+    /// The unit normal (pointing out of the sphere) at the hit `t` of `ray`, from the sphere's
+    /// and the ray's own coordinates in f64.
+    ///
+    /// # Numerical robustness
+    /// Normalising `ray.at(t) - center` in the build's precision carries the rounding of `t`,
+    /// of the origin plus `t d` and of the difference, at the magnitude of the coordinates
+    /// (about `ulp(|o|) + t ulp(1)`), into the normal divided by the radius: for the
+    /// sphereflake's smallest spheres (radius 7e-4 seen from 3 units) some 3e-4 radians in f32,
+    /// which mirror rays between neighbouring spheres then amplify bounce after bounce. Here
+    /// `f = o - c` is formed in f64 (exact for f32 coordinates), the root `t` is refined by one
+    /// Newton step on `|f + t d|² - r²` in f64 (the f32 root's relative error of about 1e-7
+    /// becomes about 1e-14), and the normal `(f + t d) / |f + t d|` is rounded once: its error
+    /// is a rounding of the normal itself. A step larger than the radius (a ray that grazes
+    /// the sphere, where the derivative vanishes) is not taken. In the f64 build it is the
+    /// same computation in the same precision.
+    pub fn normal_at(&self, ray: &Ray, t: Real) -> Vec3 {
+        let (c, o, d) = (
+            vec3_to_f64(self.center),
+            vec3_to_f64(ray.origin),
+            vec3_to_f64(ray.dir),
+        );
+        let (r, t) = (f64::from(self.radius), f64::from(t));
+        let f = o - c;
+        let p = f + d * t;
+        let step = (p.dot(p) - r * r) / (2.0 * d.dot(p));
+        let p = if step.abs() <= r.abs() {
+            f + d * (t - step)
+        } else {
+            p
+        };
+        vec3_from_f64(p.normalize_or_zero())
     }
 }
 
@@ -148,6 +183,37 @@ mod tests {
         assert!(s.intersect_precise(&r, Real::INFINITY).is_none());
         let r = Ray::new(Vec3::new(-3.0, 0.0, 0.0), Vec3::X);
         assert!(s.intersect_precise(&r, 1.5).is_none());
+    }
+
+    #[test]
+    fn the_normal_of_a_small_sphere_seen_from_afar_is_exact_to_a_rounding() {
+        // One of the sphereflake's smallest spheres seen from its camera.
+        let s = Sphere::new(Vec3::new(0.4813554, 0.4794154, 0.5706744), 0.000_685_871);
+        let o = Vec3::new(2.1, 1.3, 1.7);
+        for k in 0..16 {
+            // Aim at points spread over the visible cap.
+            let a = k as Real * 0.39;
+            let aim = s.center + Vec3::new(a.cos(), a.sin(), 0.3) * (0.6 * s.radius);
+            let ray = Ray::new(o, (aim - o).normalize());
+            let h = s.intersect_precise(&ray, Real::INFINITY).expect("hit");
+            let n = s.normal_at(&ray, h.t);
+            // The exact normal, from the same inputs in f64 (exact enough for either build).
+            let (c, ro, d) = (
+                vec3_to_f64(s.center),
+                vec3_to_f64(ray.origin),
+                vec3_to_f64(ray.dir),
+            );
+            let f = ro - c;
+            let (b, r) = (-f.dot(d) / d.dot(d), f64::from(s.radius));
+            let l = f + d * b;
+            let t = b - ((r * r - l.dot(l)) / d.dot(d)).sqrt();
+            let exact = (f + d * t).normalize();
+            let err = (vec3_to_f64(n) - exact).length();
+            // A few roundings of the normal, plus what f64 itself reaches here (its epsilon
+            // times distance over radius, 1e-12: the whole error in the f64 build).
+            let tol = 4.0 * f64::from(Real::EPSILON) + 1e-10;
+            assert!(err <= tol, "ray {k}: normal off by {err}");
+        }
     }
 
     proptest! {
