@@ -9,6 +9,7 @@
 //! exits with status 2 and writes nothing. With `--stats OUT.json` it also sums the tiles'
 //! statistics documents, found beside each tile: `TILE.exr`'s is `TILE.json` ([`stats_path`]).
 
+use crate::cli::{MAX_PIXELS, MAX_SIZE};
 use crate::output::{Format, Placement};
 use crate::Failure;
 use anyhow::anyhow;
@@ -102,6 +103,21 @@ fn read_header(path: &Path) -> Result<TileHeader, Failure> {
         )));
     }
     let (iw, ih) = (display.size.x(), display.size.y());
+    // The limits `render` applies to the images it makes, checked before the gap search walks
+    // the rows or the whole film is allocated.
+    if iw as u64 > u64::from(MAX_SIZE) || ih as u64 > u64::from(MAX_SIZE) {
+        return Err(input(format!(
+            "{shown}: the {iw}x{ih} display window exceeds {MAX_SIZE} pixels per edge, the \
+             largest image render makes"
+        )));
+    }
+    if iw as u64 * ih as u64 > MAX_PIXELS {
+        return Err(input(format!(
+            "{shown}: the {iw}x{ih} display window is {} pixels, more than the {MAX_PIXELS} \
+             render accepts",
+            iw as u64 * ih as u64
+        )));
+    }
     let pos = h.own_attributes.layer_position;
     let size = h.layer_size;
     let fits = pos.x() >= 0

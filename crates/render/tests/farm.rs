@@ -389,6 +389,61 @@ fn bad_windows_tiles_and_frames_exit_2_without_output() {
     assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
 }
 
+/// A 2x2 RGB EXR tile at the origin of a `width x height` display window.
+fn tiny_tile(p: &Path, width: usize, height: usize) {
+    use exr::prelude::*;
+    let layer = Layer::new(
+        (2, 2),
+        LayerAttributes::default(),
+        Encoding::default(),
+        SpecificChannels::rgb(|_| (0.5f32, 0.25f32, 0.125f32)),
+    );
+    Image::new(
+        ImageAttributes::new(IntegerBounds::new(Vec2(0, 0), Vec2(width, height))),
+        layer,
+    )
+    .write()
+    .to_file(p)
+    .unwrap();
+}
+
+#[test]
+fn assemble_refuses_display_windows_larger_than_render_makes() {
+    let d = scratch("assemble-huge");
+    let out = d.join("out.exr");
+    for (name, size, says) in [
+        (
+            "wide.exr",
+            (100_000, 2),
+            "wide.exr: the 100000x2 display window exceeds 16384 pixels per edge",
+        ),
+        (
+            "tall.exr",
+            (2, 16_385),
+            "tall.exr: the 2x16385 display window exceeds 16384 pixels per edge",
+        ),
+        (
+            "many.exr",
+            (16_384, 16_384),
+            "many.exr: the 16384x16384 display window is 268435456 pixels, more than the \
+             134217728",
+        ),
+    ] {
+        let tile = d.join(name);
+        tiny_tile(&tile, size.0, size.1);
+        assert_fails(&assemble(&out, &[], &[tile]), says);
+        assert!(!out.exists(), "nothing written: {name}");
+    }
+    // At the limits the window is accepted, and the gap of the tiny tile is what is refused.
+    let edge = d.join("edge.exr");
+    tiny_tile(&edge, 16_384, 2);
+    assert_fails(
+        &assemble(&out, &[], &[edge]),
+        "do not cover the 16384x2 image",
+    );
+    assert!(!out.exists());
+}
+
 /// Two tiles of the example at `width` in `d`, with their statistics.
 fn two_tiles(d: &Path, name: &str, width: &str) -> Vec<PathBuf> {
     (0..2)
