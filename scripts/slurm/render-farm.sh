@@ -107,8 +107,11 @@ is_count "$timeout" || bad "--timeout: expected whole seconds, got '$timeout'"
 if [[ -n $frames || -n $orbit ]]; then
     is_count "$frames" || bad "--frames: expected a whole number of at least 1, got '$frames'"
     [[ $orbit =~ ^-?[0-9]+(\.[0-9]+)?$ ]] || bad "--orbit: expected degrees, got '$orbit'"
-    [[ $(basename "$out") =~ ^[^%]*%0?[0-9]*d[^%]*$ ]] ||
-        bad "OUT '$out': a sequence needs one %d or %0Nd in the file name (e.g. out_%04d.png)"
+    # What render's frame patterns are (crates/render/src/frames.rs): %d, or %0 and digits
+    # padding to at most 9 (%04d; %4d, %0d and %010d are not).
+    [[ $(basename "$out") =~ ^[^%]*%(0+[0-9])?d[^%]*$ ]] ||
+        bad "OUT '$out': a sequence needs one %d or %0Nd (N of 1 to 9) in the file name (e.g." \
+            "out_%04d.png)"
 fi
 for o in "${render_opts[@]}"; do
     case $o in
