@@ -120,6 +120,10 @@ for o in "${render_opts[@]}"; do
             --stats | --stats=*)
             bad "RENDER_OPTIONS: $o is set by $PROG (use its own options)"
             ;;
+        --crop | --crop=* | --pixel-bounds | --pixel-bounds=*)
+            bad "RENDER_OPTIONS: $o cannot be used: each task renders one of $PROG's --tiles," \
+                "and the frame is assembled whole"
+            ;;
     esac
 done
 case $out in
