@@ -18,7 +18,10 @@
 //! [`World::faces_outward`]) with relative index `1 / ior`, leaving elsewhere with `ior`. Past
 //! the critical angle (total internal reflection) no ray is transmitted and `T` goes to the
 //! mirror ray, which is then traced with weight `Ks + T` and counted once, as a reflection
-//! ray: it is the same ray, so tracing it twice would buy nothing. A transmitter casts its
+//! ray: it is the same ray, so tracing it twice would buy nothing. Where no direction can be
+//! transmitted at all (a shading normal that bends the refracted ray back to the incident side,
+//! or a direction that vanishes) `T` goes to the mirror ray in the same way, so the pixel loses
+//! no weight and the ray counts stay those of total internal reflection. A transmitter casts its
 //! mirror ray even when `Ks = 0` (weight 0 then, unless reflection is total): a transparent
 //! surface spawns a reflected and a transmitted ray, as in Whitted's model and as the SPD
 //! counts them (its `gears`, whose glass has `Ks = 0`, publishes 47 % more reflected than
@@ -268,8 +271,10 @@ impl<'a> Whitted<'a> {
             mirror = mirror.max(0.0);
             match sh.transmitted(self.world) {
                 Transmitted::Ray(r) => through = Some(r),
-                Transmitted::TotalInternalReflection => mirror += m.transmittance,
-                Transmitted::Nothing => {}
+                // T goes to the mirror ray, counted once as a reflection (module docs).
+                Transmitted::TotalInternalReflection | Transmitted::Nothing => {
+                    mirror += m.transmittance
+                }
             }
         }
         if reflect {
@@ -341,7 +346,8 @@ pub(super) enum Transmitted {
     /// Past the critical angle: everything is reflected.
     TotalInternalReflection,
     /// A degenerate frame (a direction that vanished, or one bent back to the incoming side by
-    /// a shading normal): no ray.
+    /// a shading normal): no ray; the weight goes to the mirror ray, as at total internal
+    /// reflection.
     Nothing,
 }
 

@@ -286,6 +286,51 @@ fn past_the_critical_angle_the_transmitted_ray_is_reflected() {
     assert!(c != m);
 }
 
+/// A shading normal far from the geometric one can bend the refracted ray back to the
+/// incident side, where no ray can be transmitted; T then goes to the mirror ray, counted as a
+/// reflection, exactly as at total internal reflection, and the pixel loses no weight.
+#[test]
+fn a_refracted_ray_bent_back_by_the_shading_normal_gives_its_weight_to_the_mirror() {
+    // Leaving glass (the square's outward side faces -z; the ray comes from +z) at 88 degrees
+    // to the geometric normal, 8 degrees to a shading normal tilted 80 degrees toward the
+    // ray: Snell's law bends the ray to z > 0, the side it came from.
+    let tilt = 80f64.to_radians();
+    let n = glam::Vec3::new(-tilt.sin() as f32, 0.0, tilt.cos() as f32);
+    let bg = glam::Vec3::new(0.2, 0.4, 0.6);
+    let scene = |m: Material| {
+        let mut face = square(0.0, 4.0, false, 0);
+        face.normals = Some(vec![n; face.positions.len()]);
+        Scene {
+            materials: vec![m],
+            meshes: vec![face],
+            background: bg,
+            ..Scene::default()
+        }
+    };
+    let i = 88f64.to_radians();
+    let d = Vec3::new(i.sin() as Real, 0.0, -i.cos() as Real);
+    let ray = Ray::new(Vec3::new(0.3, -0.2, 0.0) - d * 2.0, d);
+    let w = world(&scene(glass(1.5)));
+    assert!(matches!(transmitted(&w, &ray), Transmitted::Nothing));
+    let mirror = world(&scene(Material {
+        ks: 1.0,
+        transmittance: 0.0,
+        ..glass(1.5)
+    }));
+    for depth in [0, 1, 3] {
+        let (c, s) = trace(&w, depth, &ray);
+        let (want, sm) = trace(&mirror, depth, &ray);
+        assert_eq!(c, want, "depth {depth}");
+        assert_eq!((s.rays, s.hits), (sm.rays, sm.hits), "depth {depth}");
+        assert_eq!(
+            (s.rays.reflection, s.rays.refraction),
+            (u64::from(depth.min(1)), 0)
+        );
+    }
+    // The mirror ray sees the background, with all of T's weight.
+    assert_eq!(trace(&w, 1, &ray).0, bg);
+}
+
 /// The transmitted ray is weighted by T and the eye ray is level 1: `max_depth` levels follow
 /// it, each refraction one.
 #[test]
