@@ -443,6 +443,10 @@ fn summary(
         s.rays.total(),
         s.rays.total() as f64 / render_s.max(1e-9) / 1e6
     );
+    eprintln!(
+        "hits {} primary, {} shadow, {} reflection, {} refraction",
+        s.hits.primary, s.hits.shadow, s.hits.reflection, s.hits.refraction
+    );
     if let Some(counting_s) = o.counting_seconds {
         let rays = s.rays.total().max(1) as f64;
         eprintln!(
