@@ -8,9 +8,14 @@
 //! otherwise the command lists what is wrong (the overlapping or the missing pixel ranges),
 //! exits with status 2 and writes nothing. With `--stats OUT.json` it also sums the tiles'
 //! statistics documents, found beside each tile: `TILE.exr`'s is `TILE.json` ([`stats_path`]).
+//!
+//! The tiles must also share their identity, the [`IDENTITY`] header attribute `render` writes
+//! (what decides the pixels: scene, frame, size, spp, depth, precision), so that same-size
+//! tiles of different frames or scenes are refused; tiles without it (EXRs from elsewhere)
+//! assemble only if none has it.
 
 use crate::cli::{MAX_PIXELS, MAX_SIZE};
-use crate::output::{Format, Placement};
+use crate::output::{Format, Placement, IDENTITY};
 use crate::Failure;
 use anyhow::anyhow;
 use clap::Parser;
@@ -68,6 +73,8 @@ struct TileHeader {
     window: Window,
     /// Channel names and sample types.
     channels: Vec<(String, String)>,
+    /// The render's identity ([`IDENTITY`]), if the file has one.
+    identity: Option<String>,
 }
 
 fn input(msg: String) -> Failure {
@@ -137,6 +144,21 @@ fn read_header(path: &Path) -> Result<TileHeader, Failure> {
         )));
     }
     let (x0, y0) = (pos.x() as u32, pos.y() as u32);
+    let key = exr::prelude::Text::from(IDENTITY);
+    let identity = match h
+        .own_attributes
+        .other
+        .get(&key)
+        .or_else(|| h.shared_attributes.other.get(&key))
+    {
+        None => None,
+        Some(exr::prelude::AttributeValue::Text(t)) => Some(t.to_string()),
+        Some(other) => {
+            return Err(input(format!(
+                "{shown}: the {IDENTITY} attribute is not text ({other:?})"
+            )))
+        }
+    };
     Ok(TileHeader {
         path: path.to_path_buf(),
         image: (iw as u32, ih as u32),
@@ -152,6 +174,7 @@ fn read_header(path: &Path) -> Result<TileHeader, Failure> {
             .iter()
             .map(|c| (c.name.to_string(), format!("{:?}", c.sample_type)))
             .collect(),
+        identity,
     })
 }
 
@@ -163,9 +186,14 @@ fn channel_names(c: &[(String, String)]) -> String {
 }
 
 /// The tiles' common display window size; an error naming the first tile that differs from
-/// the first in its display window or its channels, or channels other than `render`'s.
+/// the first in its display window, its channels or its identity (the [`IDENTITY`] attribute,
+/// or its absence), or channels other than `render`'s.
 fn check_alike(tiles: &[TileHeader]) -> Result<(u32, u32), Failure> {
     let first = &tiles[0];
+    let shown = |id: &Option<String>| match id {
+        Some(s) => format!("{IDENTITY} \"{s}\""),
+        None => format!("no {IDENTITY} attribute"),
+    };
     for t in &tiles[1..] {
         if t.image != first.image {
             return Err(input(format!(
@@ -185,6 +213,18 @@ fn check_alike(tiles: &[TileHeader]) -> Result<(u32, u32), Failure> {
                 channel_names(&t.channels),
                 first.path.display(),
                 channel_names(&first.channels)
+            )));
+        }
+    }
+    // After the sizes and channels, which name the difference more plainly when they differ.
+    for t in &tiles[1..] {
+        if t.identity != first.identity {
+            return Err(input(format!(
+                "{}: {}, but {} has {}: tiles of different frames or renders",
+                t.path.display(),
+                shown(&t.identity),
+                first.path.display(),
+                shown(&first.identity)
             )));
         }
     }
@@ -488,6 +528,8 @@ pub fn run(args: &AssembleArgs) -> Result<(), Failure> {
         headers.push(read_header(t)?);
     }
     let (width, height) = check_alike(&headers)?;
+    // The whole image keeps the tiles' identity: it is the one-machine render byte for byte.
+    let identity = headers[0].identity.clone();
     let overlapping = overlaps(&headers);
     if !overlapping.is_empty() {
         return Err(input(listed("tiles overlap", &overlapping)));
@@ -522,6 +564,7 @@ pub fn run(args: &AssembleArgs) -> Result<(), Failure> {
         &Placement::full(width, height),
         format,
         args.linear_png,
+        identity.as_deref(),
         args.stats.as_deref().zip(stats.as_ref()),
     )
     .map_err(Failure::Other)?;

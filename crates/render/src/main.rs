@@ -33,7 +33,7 @@ use anyhow::{anyhow, Context};
 use atomic::AtomicFile;
 use clap::Parser;
 use cli::{image_size, precision_name, Args, Precision};
-use frames::Pattern;
+use frames::{Frame, Pattern};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use job::{Outcome, Stages, Stop};
 use output::{Format, Placement};
@@ -106,7 +106,8 @@ impl Stages for Progress<'_> {
 }
 
 /// Writes `film` (the pixels of `at.window`) to `path` in `format` and, with `stats`, the
-/// statistics document beside it; both through temporary files renamed over their targets
+/// statistics document beside it (`identity`: the EXR's [`output::IDENTITY`] attribute); both
+/// through temporary files renamed over their targets
 /// once both are written, so a failure leaves both previous files as they were.
 fn write_outputs<S: serde::Serialize>(
     path: &Path,
@@ -114,11 +115,12 @@ fn write_outputs<S: serde::Serialize>(
     at: &Placement,
     format: Format,
     linear_png: bool,
+    identity: Option<&str>,
     stats: Option<(&Path, &S)>,
 ) -> anyhow::Result<()> {
     let image_file = (|| -> anyhow::Result<AtomicFile> {
         let mut f = AtomicFile::create(path)?;
-        output::write(film, at, &mut f, format, linear_png)?;
+        output::write(film, at, &mut f, format, linear_png, identity)?;
         Ok(f)
     })()
     .with_context(|| format!("{}: cannot write {}", path.display(), format.name()))?;
@@ -223,6 +225,20 @@ fn run(args: &Args) -> Result<(), Failure> {
         Failure::Input(anyhow!(load_message(&e)))
     })?;
     let load_s = t_load.elapsed().as_secs_f64();
+    // The scene file's size and hash, for the EXR identity: one more read of the file alone
+    // (not of an OBJ's .mtl or a glTF's buffers), cheap beside loading it.
+    let scene_digest = if format == Format::Exr {
+        let bytes = std::fs::read(&args.scene).map_err(|e| {
+            spinner.finish_and_clear();
+            Failure::Input(anyhow!(
+                "{}: cannot read the scene ({e})",
+                args.scene.display()
+            ))
+        })?;
+        (bytes.len() as u64, fnv1a64(&bytes))
+    } else {
+        (0, 0)
+    };
     if !args.quiet {
         for w in &scene.warnings {
             spinner.suspend(|| eprintln!("warning: {}: {w}", args.scene.display()));
@@ -323,12 +339,15 @@ fn run(args: &Args) -> Result<(), Failure> {
         let doc = stats_path
             .as_ref()
             .map(|_| stats_document(args, &outcome, (width, height), cropped.then_some(window)));
+        let id = (format == Format::Exr)
+            .then(|| identity(args, scene_digest, outcome.frame, (width, height)));
         write_outputs(
             &path,
             &outcome.rendered.film,
             &placement,
             format,
             args.linear_png,
+            id.as_deref(),
             stats_path.as_deref().zip(doc.as_ref()),
         )?;
         if !args.quiet {
@@ -347,6 +366,47 @@ fn run(args: &Args) -> Result<(), Failure> {
         Stop::Cancelled(e) => Failure::Other(e.into()),
         Stop::Write(e) => Failure::Other(e),
     })
+}
+
+/// The 64-bit FNV-1a hash of `bytes` (Fowler, Noll, Vo): a cheap fingerprint, not a
+/// cryptographic one.
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// The identity of one frame's pixels, for the EXR's [`output::IDENTITY`] attribute: what
+/// decides the pixels and nothing else, so that tiles of one frame agree (and the whole frame
+/// rendered on one machine, which `render assemble` reproduces byte for byte) and tiles of
+/// different frames or renders differ. In: the scene file's name, size and FNV-1a hash
+/// (`digest`), the frame's number, the sequence's length and orbit, the image size, spp,
+/// depth, precision, ambient and the `--camera` and `--light` overrides. Out: the window or
+/// tile (tiles of one frame share the identity), the tree and its parameters (none, bsp and
+/// kd give the same pixels), threads and output paths.
+fn identity(args: &Args, digest: (u64, u64), frame: Frame, (width, height): (u32, u32)) -> String {
+    let name = args
+        .scene
+        .file_name()
+        .map(|n| n.to_string_lossy().escape_default().to_string())
+        .unwrap_or_default();
+    let frame = match (frame.index, args.frames) {
+        (Some(k), Some(n)) => format!("{k}/{n} orbit={:?}", args.orbit.unwrap_or(0.0)),
+        _ => "-".to_string(),
+    };
+    let precision = precision_name(args.precision);
+    let mut s = format!(
+        "scene={name} bytes={} fnv1a64={:016x} frame={frame} width={width} height={height} \
+         spp={} depth={} precision={precision} ambient={:?}",
+        digest.0, digest.1, args.spp, args.depth, args.ambient
+    );
+    if let Some(c) = &args.camera {
+        s.push_str(&format!(" camera={c:?}"));
+    }
+    for l in &args.light {
+        s.push_str(&format!(" light={l:?}"));
+    }
+    s
 }
 
 /// The `--stats` document of one frame (`window`: the pixels rendered, when not all).

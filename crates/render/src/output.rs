@@ -4,6 +4,9 @@
 //! images: the display window is the whole image, the data window the film's pixels (OpenEXR's
 //! region of interest), so that `render assemble` can put tiles back in place. To PNG it is the
 //! window's pixels alone.
+//!
+//! Every EXR carries the render's identity in the string attribute [`IDENTITY`] (see
+//! `crate::identity`), so that `render assemble` can refuse tiles of different frames or renders.
 
 use anyhow::{bail, Result};
 use image::codecs::png::PngEncoder;
@@ -11,6 +14,9 @@ use image::ImageEncoder;
 use shade::{Film, Window};
 use std::io::{Seek, Write};
 use std::path::Path;
+
+/// The OpenEXR header attribute (a string) holding what determines the pixels of a render.
+pub const IDENTITY: &str = "sahara.render";
 
 /// The image formats `render` writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -99,13 +105,15 @@ impl Placement {
 }
 
 /// Encodes `film`, the pixels of `at.window` of the image, in `format` into `out` (a file being
-/// written atomically, in `render`); `linear_png` skips the sRGB curve for PNG.
+/// written atomically, in `render`); `linear_png` skips the sRGB curve for PNG. To EXR,
+/// `identity` (if any) goes into the [`IDENTITY`] attribute; it must be Latin-1.
 pub fn write<W: Write + Seek>(
     film: &Film,
     at: &Placement,
     out: &mut W,
     format: Format,
     linear_png: bool,
+    identity: Option<&str>,
 ) -> Result<()> {
     if (film.width(), film.height()) != (at.window.width(), at.window.height()) {
         bail!(
@@ -129,8 +137,8 @@ pub fn write<W: Write + Seek>(
         }
         Format::Exr => {
             use exr::prelude::{
-                Encoding, Image, ImageAttributes, IntegerBounds, Layer, LayerAttributes,
-                SpecificChannels, Vec2, WritableImage,
+                AttributeValue, Encoding, Image, ImageAttributes, IntegerBounds, Layer,
+                LayerAttributes, SpecificChannels, Text, Vec2, WritableImage,
             };
             let w = film.width() as usize;
             let px = film.pixels();
@@ -141,9 +149,18 @@ pub fn write<W: Write + Seek>(
             let (iw, ih) = at.image;
             let display = IntegerBounds::new(Vec2(0, 0), Vec2(iw as usize, ih as usize));
             let position = Vec2(at.window.x0 as i32, at.window.y0 as i32);
+            let mut attributes = LayerAttributes::default().with_position(position);
+            if let Some(id) = identity {
+                let Some(text) = Text::new_or_none(id) else {
+                    bail!("the identity {id:?} is not Latin-1 text");
+                };
+                attributes
+                    .other
+                    .insert(Text::from(IDENTITY), AttributeValue::Text(text));
+            }
             let layer = Layer::new(
                 (w, film.height() as usize),
-                LayerAttributes::default().with_position(position),
+                attributes,
                 Encoding::default(),
                 channels,
             );

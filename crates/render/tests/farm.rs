@@ -614,3 +614,72 @@ fn an_unlit_scene_s_headlight_follows_each_frame_s_camera() {
     assert!(read(&d.join("k_1.png")) == read(&d.join("s_1.png")));
     assert!(read(&d.join("s_0.png")) != read(&d.join("s_1.png")));
 }
+
+/// The `sahara.render` identity attribute of an EXR, if it has one.
+fn exr_identity(p: &Path) -> Option<String> {
+    let meta = exr::meta::MetaData::read_from_file(p, false).unwrap();
+    let key = exr::prelude::Text::from("sahara.render");
+    match meta.headers[0].own_attributes.other.get(&key) {
+        Some(exr::prelude::AttributeValue::Text(t)) => Some(t.to_string()),
+        None => None,
+        Some(other) => panic!("{}: {other:?}", p.display()),
+    }
+}
+
+#[test]
+fn tiles_of_different_frames_or_without_identity_mixed_are_refused() {
+    let d = scratch("identity");
+    // Two tiles of each of the two frames of one sequence: the same size, the same scene.
+    for i in 0..2 {
+        render(
+            &d.join(format!("f_%d-{i}.exr")),
+            &[
+                "--frames",
+                "2",
+                "--orbit",
+                "40",
+                "--tiles",
+                "2",
+                "--tile",
+                &i.to_string(),
+            ],
+        );
+    }
+    let tile = |k: u32, i: u32| d.join(format!("f_{k}-{i}.exr"));
+    let (a, b) = (exr_identity(&tile(0, 0)), exr_identity(&tile(1, 1)));
+    let a = a.expect("render writes the identity");
+    assert_eq!(exr_identity(&tile(0, 1)).as_ref(), Some(&a));
+    assert!(a.contains("frame=0/2") && a.contains("example.nff"), "{a}");
+    assert!(
+        b.as_deref().is_some_and(|b| b.contains("frame=1/2")),
+        "{b:?}"
+    );
+    let out = d.join("out.exr");
+    let o = assemble(&out, &[], &[tile(0, 0), tile(1, 1)]);
+    assert_fails(&o, "f_1-1.exr: sahara.render \"");
+    assert_fails(&o, "frame=1/2");
+    assert_fails(&o, "but ");
+    assert_fails(&o, "f_0-0.exr has sahara.render \"");
+    assert!(!out.exists(), "nothing written");
+    // Each frame's own tiles assemble, and the result keeps the identity.
+    let o = assemble(&out, &[], &[tile(1, 0), tile(1, 1)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(exr_identity(&out), b);
+    // The accel does not enter the identity: none/bsp/kd give the same pixels.
+    let none = d.join("none_%d-1.exr");
+    render(
+        &none,
+        &[
+            "--frames", "2", "--orbit", "40", "--tiles", "2", "--tile", "1", "--accel", "none",
+        ],
+    );
+    assert_eq!(exr_identity(&d.join("none_0-1.exr")).as_ref(), Some(&a));
+    // A tile from elsewhere (no identity) mixed with render's is refused; such tiles alone are
+    // accepted (assemble_refuses_display_windows_larger_than_render_makes assembles them).
+    let foreign = d.join("foreign.exr");
+    tiny_tile(&foreign, 57, 43);
+    let o = assemble(&out, &[], &[tile(0, 0), foreign.clone()]);
+    assert_fails(&o, "foreign.exr: no sahara.render attribute, but");
+    let o = assemble(&out, &[], &[foreign, tile(0, 0)]);
+    assert_fails(&o, "has no sahara.render attribute");
+}
