@@ -30,8 +30,9 @@ use std::path::{Path, PathBuf};
     version,
     long_about = "Put the EXR tiles of a frame (render --tiles N --tile I, --crop or \
                   --pixel-bounds, written to .exr) back together into the whole image. The \
-                  tiles must share the display window and channels, must not overlap and must \
-                  cover the frame; otherwise the missing or overlapping pixel ranges are listed \
+                  tiles must share the display window, channels and render identity (the \
+                  sahara.render attribute: scene, frame, size, spp, depth, precision; tiles \
+                  without it only if none has it), must not overlap and must cover the frame; otherwise the missing or overlapping pixel ranges are listed \
                   (exit status 2) and nothing is written. The result equals a render of the \
                   whole frame byte for byte."
 )]
