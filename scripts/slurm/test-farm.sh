@@ -110,7 +110,10 @@ render_phase() {
     check "4 tiles, 1 thread each: the PNG is the one-machine PNG byte for byte"
     counts "$o/one.json" >"$o/one.counts"
     counts "$o/farm4.json" >"$o/farm4.counts"
-    [[ $(wc -l <"$o/one.counts") -eq 8 ]] || die "one.json lacks the ray and hit counts"
+    local key
+    for key in primary shadow reflection refraction traversal_steps intersection_tests; do
+        grep -q "^\"$key\":" "$o/one.counts" || die "one.json lacks the count '$key'"
+    done
     cmp "$o/one.counts" "$o/farm4.counts"
     grep -q '"tiles": 4' "$o/farm4.json" || die "farm4.json does not say it sums 4 tiles"
     check "--stats: the 4 tiles' rays, hits, steps and tests sum to the one-machine counts"
