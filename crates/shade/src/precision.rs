@@ -85,7 +85,11 @@ pub trait Precision: Copy + Default + Send + Sync + std::fmt::Debug + 'static {
         camera: &Self::Camera,
         settings: &Settings,
         control: Control<'_>,
-    ) -> Result<Rendered, Cancelled>;
+    ) -> Result<Rendered, Cancelled> {
+        let (width, height) = Self::camera_size(camera);
+        let full = Window::full(width, height);
+        Self::render_window(world, accel, camera, &full, settings, control)
+    }
 
     /// [`crate::render_window`]: [`Precision::render`]'s pixels of `window` alone, bit for bit.
     fn render_window(
@@ -116,7 +120,11 @@ pub trait Precision: Copy + Default + Send + Sync + std::fmt::Debug + 'static {
         camera: &Self::Camera,
         settings: &Settings,
         control: Control<'_>,
-    ) -> Result<Rendered, Cancelled>;
+    ) -> Result<Rendered, Cancelled> {
+        let (width, height) = Self::camera_size(camera);
+        let full = Window::full(width, height);
+        Self::count_work_window(world, accel, camera, &full, settings, control)
+    }
 
     /// [`crate::render_rows`]: [`Precision::render`]'s pixels of the image rows `rows` only,
     /// for timing and checking a sample of rows where a full render takes too long.

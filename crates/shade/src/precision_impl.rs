@@ -48,17 +48,6 @@ impl Precision for super::Marker {
     }
 
     #[inline]
-    fn render(
-        world: &World,
-        accel: &Accel,
-        camera: &Camera,
-        settings: &Settings,
-        control: Control<'_>,
-    ) -> Result<Rendered, Cancelled> {
-        super::render(world, accel, camera, settings, control)
-    }
-
-    #[inline]
     fn render_window(
         world: &World,
         accel: &Accel,
@@ -80,17 +69,6 @@ impl Precision for super::Marker {
         control: Control<'_>,
     ) -> Result<Rendered, Cancelled> {
         super::count_work_window(world, accel, camera, window, settings, control)
-    }
-
-    #[inline]
-    fn count_work(
-        world: &World,
-        accel: &Accel,
-        camera: &Camera,
-        settings: &Settings,
-        control: Control<'_>,
-    ) -> Result<Rendered, Cancelled> {
-        super::count_work(world, accel, camera, settings, control)
     }
 
     fn render_rows(
