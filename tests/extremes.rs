@@ -101,6 +101,8 @@ fn many_coincident_triangles_build_bounded_trees() {
     let tri = Mesh {
         positions: vec![glam::DVec3::ZERO, glam::DVec3::X, glam::DVec3::Y],
         normals: None,
+        colors: None,
+        uvs: None,
         triangles: vec![[0, 1, 2]; 100_000],
         material: 0,
     };

@@ -275,6 +275,8 @@ impl MeshBuilder {
         Mesh {
             positions: self.positions.iter().map(|p| p.dvec()).collect(),
             normals: self.normals.map(|n| n.iter().map(|v| v.f32()).collect()),
+            colors: None,
+            uvs: None,
             triangles: self.triangles,
             material,
         }

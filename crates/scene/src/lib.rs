@@ -109,6 +109,12 @@ pub struct Mesh {
     pub positions: Vec<DVec3>,
     /// Per-vertex shading normals, when the file has them (same length as `positions`).
     pub normals: Option<Vec<Vec3>>,
+    /// Per-vertex linear RGB colours (glTF `COLOR_0`, PLY `red green blue`), multiplying the
+    /// material's colour, when the file has them (same length as `positions`).
+    pub colors: Option<Vec<Vec3>>,
+    /// Per-vertex texture coordinates `(u, v)`, kept only when the mesh's material has a
+    /// texture (same length as `positions`), so untextured meshes store none.
+    pub uvs: Option<Vec<[f32; 2]>>,
     /// Vertex indices, three per triangle, all `< positions.len()`.
     pub triangles: Vec<[u32; 3]>,
     /// Index into [`Scene::materials`].

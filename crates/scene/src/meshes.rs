@@ -85,6 +85,8 @@ impl MeshSink {
         self.meshes.push(Mesh {
             positions: Vec::new(),
             normals: smooth.then(Vec::new),
+            colors: None,
+            uvs: None,
             triangles: Vec::new(),
             material,
         });

@@ -23,6 +23,8 @@ fn quad(c: [Vec3; 4], material: u32) -> Mesh {
     Mesh {
         positions: c.iter().map(|p| p.as_dvec3()).collect(),
         normals: None,
+        colors: None,
+        uvs: None,
         triangles: vec![[0, 1, 2], [0, 2, 3]],
         material,
     }

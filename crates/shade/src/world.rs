@@ -504,6 +504,8 @@ mod tests {
                 DVec3::new(-1.0, 1.0, z),
             ],
             normals: normals.then(|| vec![Color::Z; 4]),
+            colors: None,
+            uvs: None,
             triangles: vec![[0, 1, 2], [0, 2, 3]],
             material,
         }
@@ -611,6 +613,8 @@ mod tests {
         let mesh = Mesh {
             positions: vec![DVec3::ZERO, DVec3::X, DVec3::X * 2.0, DVec3::Y],
             normals: None,
+            colors: None,
+            uvs: None,
             triangles: vec![[0, 1, 2], [0, 1, 3]],
             material: 0,
         };

@@ -145,6 +145,8 @@ mod tests {
             Mesh {
                 positions,
                 normals,
+                colors: None,
+                uvs: None,
                 triangles: (0..10).map(|i| [i, i + 1, i + 2]).collect(),
                 material: (offset > 0.0) as u32,
             }

@@ -25,6 +25,8 @@ impl Parser<'_> {
         self.scene.meshes.push(Mesh {
             positions: Vec::new(),
             normals: smooth.then(Vec::new),
+            colors: None,
+            uvs: None,
             triangles: Vec::new(),
             material,
         });

@@ -736,6 +736,8 @@ fn writer_handles_scenes_not_from_nff() {
         meshes: vec![Mesh {
             positions: vec![DVec3::ZERO, DVec3::X, DVec3::Y],
             normals: None,
+            colors: None,
+            uvs: None,
             triangles: vec![[0, 1, 2], [0, 1, 7]],
             material: 3,
         }],

@@ -40,6 +40,8 @@ fn square(z: f64, s: f64, up: bool, material: u32) -> Mesh {
     Mesh {
         positions: c.to_vec(),
         normals: None,
+        colors: None,
+        uvs: None,
         triangles: if up {
             vec![[0, 1, 2], [0, 2, 3]]
         } else {
