@@ -39,7 +39,7 @@ pub enum Precision {
                   TILE.exr...` (see `render assemble --help`)."
 )]
 pub struct Args {
-    /// Scene file: .nff, .obj (+ its .mtl), .gltf or .glb.
+    /// Scene file: .nff, .obj (+ its .mtl), .gltf or .glb (Draco and meshopt decoded), .ply.
     pub scene: PathBuf,
     /// Output image: .png (8-bit sRGB) or .exr (linear 32-bit float).
     #[arg(short, long, default_value = "out.png")]

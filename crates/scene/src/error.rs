@@ -14,7 +14,7 @@ pub enum LoadError {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("{path}: unknown scene format (expected .nff, .obj, .gltf or .glb)")]
+    #[error("{path}: unknown scene format (expected .nff, .obj, .gltf, .glb or .ply)")]
     UnknownFormat { path: PathBuf },
     #[error("{path}:{line}: {message}")]
     Parse {

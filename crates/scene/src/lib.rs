@@ -1,4 +1,4 @@
-//! Plain scene description and its loaders (NFF, OBJ/MTL, glTF); no rendering.
+//! Plain scene description and its loaders (NFF, OBJ/MTL, glTF, PLY); no rendering.
 //!
 //! This crate owns [`Scene`] (camera, point lights, materials, triangle meshes, spheres,
 //! background) as plain data, and the loaders that fill it from files with errors that name the
@@ -10,7 +10,8 @@
 //! |---|---|---|
 //! | `.nff` | [`nff`] (Eric Haines' Neutral File Format) | from the file |
 //! | `.obj` (+ `.mtl`) | [`obj`] (Wavefront OBJ through `tobj`) | none: the renderer frames the model |
-//! | `.gltf`, `.glb` | [`gltf`] (glTF 2.0 through the `gltf` crate's document model) | first perspective camera, `KHR_lights_punctual` lights |
+//! | `.gltf`, `.glb` | [`gltf`] (glTF 2.0 through the `gltf` crate's document model; Draco and meshopt compression decoded) | first perspective camera, `KHR_lights_punctual` lights |
+//! | `.ply` | [`ply`] (Stanford PLY, ASCII and binary, own reader) | none: the renderer frames the model |
 //!
 //! [`load`] picks the loader by extension; [`load_with`] takes [`LoadOptions`].
 
@@ -24,6 +25,7 @@ pub mod gltf;
 mod meshes;
 pub mod nff;
 pub mod obj;
+pub mod ply;
 
 pub use error::LoadError;
 
@@ -173,7 +175,7 @@ impl Scene {
     }
 }
 
-/// Loads a scene file, choosing the loader by extension (`.nff`, `.obj`, `.gltf`, `.glb`, in any
+/// Loads a scene file, choosing the loader by extension (`.nff`, `.obj`, `.gltf`, `.glb`, `.ply`, in any
 /// letter case), with the default [`LoadOptions`].
 pub fn load(path: &std::path::Path) -> Result<Scene, LoadError> {
     load_with(path, &LoadOptions::default())
@@ -189,6 +191,7 @@ pub fn load_with(path: &std::path::Path, options: &LoadOptions) -> Result<Scene,
         Some("nff") => nff::load(path),
         Some("obj") => obj::load(path, options),
         Some("gltf" | "glb") => gltf::load(path, options),
+        Some("ply") => ply::load(path),
         _ => Err(LoadError::UnknownFormat {
             path: path.to_path_buf(),
         }),
