@@ -357,18 +357,3 @@ fn real_obj_models_render_visibly() {
         }
     }
 }
-
-#[test]
-fn the_draco_box_exits_2_naming_the_extension() {
-    let Some(m) = models() else { return };
-    let d = scratch("real-glb");
-    let out = d.join("box.png");
-    let o = render(&[os(&m.join("Box.glb")), os("-o"), os(&out)]);
-    assert_one_error_line(&o);
-    let err = stderr(&o);
-    assert!(
-        err.contains("Box.glb") && err.contains("KHR_draco_mesh_compression"),
-        "{err}"
-    );
-    assert!(!out.exists());
-}

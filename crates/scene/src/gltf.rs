@@ -57,7 +57,13 @@
 //!   `buffer view 2`, `mesh 0 primitive 1 (accessor 3)`, `node 4`, `light 0`, or the JSON path of a
 //!   validation error, e.g. `meshes[0].primitives[0].indices`; JSON syntax errors of a `.gltf` are
 //!   [`LoadError::Parse`] with the line. Files that require an extension this loader cannot honour
-//!   (e.g. `KHR_draco_mesh_compression`) are refused with its name.
+//!   (e.g. `EXT_mesh_gpu_instancing`) are refused with its name.
+//!
+//! # Compressed geometry
+//! `KHR_draco_mesh_compression` primitives are decoded by `draco-core` (module `draco`);
+//! `EXT_meshopt_compression` / `KHR_meshopt_compression` buffer views by `meshopt` (module
+//! `meshopt`, at most [`MAX_DECODED_VIEW`] bytes each). Decoding errors name the mesh, the
+//! primitive and the buffer view.
 
 use crate::files;
 use crate::meshes::MeshSink;
@@ -69,6 +75,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use document::GLB_MAGIC;
+pub use meshopt::MAX_DECODED_VIEW;
 
 /// Distance of the point light standing in for a directional light, in bounding-box radii of the
 /// scene (from the centre of the box).
@@ -176,6 +183,7 @@ pub fn parse(bytes: &[u8], path: &Path, options: &LoadOptions) -> Result<Scene, 
         allow_outside: options.allow_outside_uris,
         bin,
         buffers: vec![None; doc.buffers().len()],
+        decoded_views: HashMap::new(),
         sink: MeshSink::default(),
         scene: Scene::default(),
         materials: HashMap::new(),
@@ -221,6 +229,8 @@ struct Loader<'a> {
     bin: Option<&'a [u8]>,
     /// Buffers loaded so far (each truncated to its byteLength).
     buffers: Vec<Option<Cow<'a, [u8]>>>,
+    /// Meshopt-compressed buffer views decoded so far, by view index.
+    decoded_views: HashMap<usize, Vec<u8>>,
     sink: MeshSink,
     scene: Scene,
     /// glTF material index (None: the default material) → index in `scene.materials`.
@@ -244,7 +254,9 @@ mod accessors;
 mod buffers;
 mod cameras_lights;
 mod document;
+mod draco;
 mod materials;
+mod meshopt;
 mod nodes;
 mod primitives;
 

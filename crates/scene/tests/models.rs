@@ -12,11 +12,11 @@
 //! - `Box.glb`: not the plain Khronos sample the README describes but its Draco-compressed
 //!   variant (`extensionsRequired: ["KHR_draco_mesh_compression"]`, accessors without buffer
 //!   views, 1 200 bytes): one node with a matrix whose child has the mesh, one material "Red"
-//!   (baseColorFactor 0.8 0 0, metallic 0, roughness 1). Draco is not decoded, so loading it is a
-//!   clear error naming the extension.
+//!   (baseColorFactor 0.8 0 0, metallic 0, roughness 1); its decoding is checked in
+//!   `compressed.rs`.
 
 use glam::Vec3;
-use scene::{LoadError, Scene};
+use scene::Scene;
 use std::path::PathBuf;
 
 fn models() -> Option<PathBuf> {
@@ -103,18 +103,4 @@ fn utah_teapot() {
         Vec3::new(-3.0, 0.0, -2.0),
         Vec3::new(3.434, 3.15, 2.0),
     );
-}
-
-#[test]
-fn khronos_box_is_draco_compressed() {
-    let Some(dir) = models() else { return };
-    let p = dir.join("Box.glb");
-    match scene::load(&p) {
-        Err(e @ LoadError::Element { .. }) => {
-            let text = e.to_string();
-            assert!(text.contains("Box.glb"), "{text}");
-            assert!(text.contains("KHR_draco_mesh_compression"), "{text}");
-        }
-        other => panic!("expected the Draco refusal, got {other:?}"),
-    }
 }

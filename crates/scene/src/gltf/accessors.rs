@@ -57,7 +57,7 @@ impl<'a> Loader<'a> {
                         ),
                     ));
                 }
-                self.load_view(&view)?;
+                self.load_view(&view, context)?;
                 let bytes = self.view_slice(&view)?;
                 out = Vec::with_capacity(count * n);
                 for e in 0..count {
@@ -151,7 +151,7 @@ impl<'a> Loader<'a> {
             ));
         }
         let indices: Vec<usize> = {
-            self.load_view(&iview)?;
+            self.load_view(&iview, element)?;
             let bytes = self.view_slice(&iview)?;
             let mut v = Vec::with_capacity(k);
             for j in 0..k {
@@ -164,7 +164,7 @@ impl<'a> Loader<'a> {
             v
         };
         let values: Vec<f64> = {
-            self.load_view(&vview)?;
+            self.load_view(&vview, element)?;
             let bytes = self.view_slice(&vview)?;
             let csize = ty.size();
             let mut v = Vec::with_capacity(k * n);

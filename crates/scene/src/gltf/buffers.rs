@@ -1,6 +1,7 @@
 //! Buffers and buffer views: the GLB `BIN` chunk, `data:` URIs (base64, percent-encoding) and
 //! external files (resolved inside the model's folder unless allowed out), each loaded once
-//! when a mesh first needs it, with every length checked against its source.
+//! when a mesh first needs it, with every length checked against its source; meshopt-compressed
+//! views are decoded instead (see `meshopt`).
 
 use super::Loader;
 use crate::files;
@@ -124,13 +125,24 @@ impl<'a> Loader<'a> {
         files::resolve(&self.dir, &reference, self.allow_outside).map_err(|_| outside())
     }
 
-    /// Loads the buffer of a view when needed.
-    pub(super) fn load_view(&mut self, view: &::gltf::buffer::View<'_>) -> Result<(), LoadError> {
+    /// Loads the buffer of a view when needed, or decodes a meshopt-compressed view; `context`
+    /// (the mesh and primitive) names decoding errors.
+    pub(super) fn load_view(
+        &mut self,
+        view: &::gltf::buffer::View<'_>,
+        context: &str,
+    ) -> Result<(), LoadError> {
+        if self.meshopt_view(view, context)? {
+            return Ok(());
+        }
         self.ensure_buffer(&view.buffer())
     }
 
     /// The bytes of a buffer view (after [`Self::load_view`]), checked against its buffer.
     pub(super) fn view_slice(&self, view: &::gltf::buffer::View<'_>) -> Result<&[u8], LoadError> {
+        if let Some(decoded) = self.decoded_views.get(&view.index()) {
+            return Ok(decoded);
+        }
         let buffer = view.buffer();
         let data = self.buffer_data(buffer.index());
         let end = view.offset().checked_add(view.length());

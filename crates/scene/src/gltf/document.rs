@@ -6,9 +6,12 @@ use crate::LoadError;
 use ::gltf::json;
 use std::path::Path;
 
-/// Extensions a file may require: read, or safe to approximate (materials; textures are not
-/// sampled anyway).
+/// Extensions a file may require: read (compressed geometry decoded), or safe to approximate
+/// (materials; textures are not sampled anyway).
 const REQUIRED_OK: &[&str] = &[
+    "KHR_draco_mesh_compression",
+    "EXT_meshopt_compression",
+    "KHR_meshopt_compression",
     "KHR_lights_punctual",
     "KHR_materials_specular",
     "KHR_materials_transmission",
@@ -95,21 +98,17 @@ pub(super) fn split_glb<'a>(bytes: &'a [u8], path: &Path) -> Result<GlbParts<'a>
 }
 
 /// Checks required extensions, then the `gltf` crate's validation (indices in range, required
-/// fields), except for the required extensions accepted here and the `min`/`max` that POSITION
-/// accessors should have (not needed: tolerated when missing).
+/// fields), except for the required extensions accepted here, the `min`/`max` that POSITION
+/// accessors should have (not needed: tolerated when missing), and the buffer view the crate
+/// wants every non-sparse accessor to have (the spec does not: zeros, or Draco-decoded data).
 pub(super) fn validate(root: json::Root, path: &Path) -> Result<::gltf::Document, LoadError> {
     for name in &root.extensions_required {
         if !REQUIRED_OK.contains(&name.as_str()) && !name.starts_with("KHR_materials_") {
-            let what = match name.as_str() {
-                "KHR_draco_mesh_compression" => " (Draco-compressed geometry)",
-                "EXT_meshopt_compression" => " (meshoptimizer-compressed buffers)",
-                _ => "",
-            };
             return Err(LoadError::element(
                 path,
                 "extensionsRequired",
                 format!(
-                    "the file requires the extension {name}{what}, which this loader does not support"
+                    "the file requires the extension {name}, which this loader does not support"
                 ),
             ));
         }
@@ -146,7 +145,12 @@ pub(super) fn validate(root: json::Root, path: &Path) -> Result<::gltf::Document
         // POSITION accessors must have min and max; the bounds are computed here instead.
         let bounds = matches!(e, json::validation::Error::Missing)
             && (p.as_str().ends_with(".min") || p.as_str().ends_with(".max"));
-        if !accepted_extension && !bounds {
+        // The spec allows an accessor without a buffer view (zeros, or Draco-decoded data); the
+        // gltf crate insists on one unless the accessor is sparse.
+        let viewless = matches!(e, json::validation::Error::Missing)
+            && p.as_str().starts_with("accessors[")
+            && p.as_str().ends_with("].bufferView");
+        if !accepted_extension && !bounds && !viewless {
             errors.push((p, e));
         }
     };

@@ -1,6 +1,6 @@
 //! Mesh primitives: triangle lists, strips and fans (indexed or not) transformed by their
 //! node's world matrix, normals by its cofactor matrix, the winding kept under mirroring, into
-//! one mesh per material and kind.
+//! one mesh per material and kind; Draco-compressed primitives decoded from their stream.
 
 use super::{Loader, WARN_NOT_TRIANGLES, WARN_NO_POSITIONS, WARN_SKINS, WARN_TRAILING_INDICES};
 use crate::LoadError;
@@ -32,7 +32,12 @@ impl<'a> Loader<'a> {
             self.warn(WARN_NO_POSITIONS);
             return Ok(());
         };
-        let positions = self.vec3s(&pa, &context, "POSITION")?;
+        // A Draco primitive's attributes and triangles come from its decoded stream.
+        let mut draco = self.draco(mesh.index(), prim, &context)?;
+        let positions = match draco.as_mut() {
+            Some(d) => std::mem::take(&mut d.positions),
+            None => self.vec3s(&pa, &context, "POSITION")?,
+        };
         let nv = positions.len();
         if u32::try_from(nv).is_err() {
             return Err(self.err(
@@ -40,7 +45,7 @@ impl<'a> Loader<'a> {
                 format!("{nv} vertices: more than a mesh may hold"),
             ));
         }
-        let normals = match prim.get(&Semantic::Normals) {
+        let normals = match prim.get(&Semantic::Normals).filter(|_| draco.is_none()) {
             Some(na) => {
                 let normals = self.vec3s(&na, &context, "NORMAL")?;
                 if normals.len() != nv {
@@ -51,9 +56,9 @@ impl<'a> Loader<'a> {
                 }
                 Some(normals)
             }
-            None => None,
+            None => draco.as_mut().and_then(|d| d.normals.take()),
         };
-        let indices: Vec<u32> = match prim.indices() {
+        let indices: Vec<u32> = match prim.indices().filter(|_| draco.is_none()) {
             Some(ia) => {
                 let element = format!("{context} (accessor {})", ia.index());
                 if ia.dimensions() != Dimensions::Scalar
@@ -81,7 +86,16 @@ impl<'a> Loader<'a> {
                 }
                 v
             }
-            None => (0..nv as u32).collect(),
+            None => match draco.as_mut() {
+                Some(d) => std::mem::take(&mut d.indices),
+                None => (0..nv as u32).collect(),
+            },
+        };
+        // Draco decodes to a triangle list whatever the mode says.
+        let mode = if draco.is_some() {
+            Mode::Triangles
+        } else {
+            mode
         };
         let mut tris: Vec<[u32; 3]> = match mode {
             Mode::TriangleStrip => indices

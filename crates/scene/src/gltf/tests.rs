@@ -498,17 +498,17 @@ fn bad_documents() {
     let (element, message) = element_err(parse_value(&v));
     assert_eq!(element, "node 0");
     assert!(message.contains("must be a tree"), "{message}");
-    // Draco: refused by name.
+    // An extension the loader cannot honour: refused by name.
     let mut v = doc(
         json!({"byteLength": 80, "uri": good}),
         one_node(),
         json!([0]),
     );
-    v["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]);
+    v["extensionsRequired"] = json!(["EXT_mesh_gpu_instancing"]);
     let (element, message) = element_err(parse_value(&v));
     assert_eq!(element, "extensionsRequired");
     assert!(
-        message.contains("KHR_draco_mesh_compression (Draco"),
+        message.contains("requires the extension EXT_mesh_gpu_instancing"),
         "{message}"
     );
     // Accepted required extension.
