@@ -262,3 +262,5 @@ mod primitives;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_compressed;

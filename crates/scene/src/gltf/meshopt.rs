@@ -281,7 +281,10 @@ fn filter(bytes: &mut [u8], name: &str, stride: usize) -> Result<(), String> {
             put_i16s(bytes, &v);
         }
         "EXPONENTIAL" => {
-            need(stride.is_multiple_of(4), "a byteStride that is a multiple of 4")?;
+            need(
+                stride.is_multiple_of(4),
+                "a byteStride that is a multiple of 4",
+            )?;
             // Each 32-bit value is decoded on its own: one word per element is the same.
             let mut v: Vec<[u32; 1]> = bytes
                 .chunks_exact(4)
