@@ -34,11 +34,11 @@ fn split(glb: &[u8]) -> (Value, Vec<u8>) {
 /// A GLB of `json` and `bin` (each padded to 4 bytes).
 fn join(json: &Value, bin: &[u8]) -> Vec<u8> {
     let mut j = json.to_string().into_bytes();
-    while j.len() % 4 != 0 {
+    while !j.len().is_multiple_of(4) {
         j.push(b' ');
     }
     let mut b = bin.to_vec();
-    while b.len() % 4 != 0 {
+    while !b.len().is_multiple_of(4) {
         b.push(0);
     }
     let total = 12 + 8 + j.len() + 8 + b.len();
@@ -59,7 +59,9 @@ fn parse(glb: &[u8]) -> Result<scene::Scene, scene::LoadError> {
 }
 
 /// The Box's bytes, its JSON and BIN, and the byte range of its Draco stream in the BIN.
-fn the_box() -> Option<(Vec<u8>, Value, Vec<u8>, std::ops::Range<usize>)> {
+type TheBox = (Vec<u8>, Value, Vec<u8>, std::ops::Range<usize>);
+
+fn the_box() -> Option<TheBox> {
     let glb = std::fs::read(models()?.join("Box.glb")).unwrap();
     let (json, bin) = split(&glb);
     let ext = &json["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"];

@@ -76,7 +76,7 @@ fn document(s: &Streams, ext: &str) -> Value {
     let mut range = |bytes: &[u8]| {
         let start = data.len();
         data.extend_from_slice(bytes);
-        while data.len() % 4 != 0 {
+        while !data.len().is_multiple_of(4) {
             data.push(0);
         }
         (start, bytes.len())
