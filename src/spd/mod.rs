@@ -145,6 +145,7 @@ fn material(f: [f32; 8]) -> Material {
         shine: f[5],
         transmittance: f[6],
         ior: f[7],
+        texture: None,
     }
 }
 

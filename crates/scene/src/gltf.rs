@@ -1,6 +1,6 @@
 //! glTF 2.0 (`.gltf` JSON with external or `data:` buffers, and binary `.glb`), read through the
-//! `gltf` crate's document model. Only the buffers the meshes use are loaded; images are never
-//! decoded (`gltf::import` is not used).
+//! `gltf` crate's document model. Only the buffers the meshes use are loaded, and only the
+//! images base-colour textures use are decoded (`gltf::import` is not used).
 //!
 //! # What is read
 //! - The default scene (or the first, or without any scene all root nodes, with a warning), its
@@ -39,8 +39,14 @@
 //! | `ior` | `KHR_materials_ior`'s ior, 1.5 without it (the extension's default), for a transmitter (`t > 0`); 1 otherwise |
 //!
 //! Primitives without a material get the glTF default material (white, `m = r = 1`: matte
-//! white). Textures are not sampled (one warning per scene); emission and alpha modes are
-//! ignored (a warning each).
+//! white). The `baseColorTexture` (PNG or JPEG, with its sampler, `texCoord` set and
+//! `KHR_texture_transform`) multiplies the base colour: [`Material::texture`](crate::Material::texture), its image in
+//! [`Scene::textures`], decoded once however many materials use it, the primitive's
+//! `TEXCOORD_n` in [`Mesh::uvs`](crate::Mesh::uvs); an image that cannot be read or decoded is
+//! a warning naming it and the material, which keeps its constant colour. Other textures are
+//! not sampled (one warning per scene); emission and alpha modes are ignored (a warning each).
+//! `COLOR_0` (VEC3 or VEC4, floats or normalised unsigned bytes or shorts; alpha ignored)
+//! becomes [`Mesh::colors`](crate::Mesh::colors), multiplying the base colour.
 //!
 //! # Hostile input
 //! - A buffer URI that resolves outside the model's folder (absolute path, `file:` URI, `..`
@@ -82,7 +88,10 @@ const WARN_NOT_TRIANGLES: &str = "primitives that are points or lines skipped";
 const WARN_NO_POSITIONS: &str = "primitives without POSITION skipped";
 const WARN_TRAILING_INDICES: &str =
     "a triangle list whose index count is not a multiple of 3: the trailing indices are ignored";
-const WARN_TEXTURES: &str = "textures are not sampled: materials use their constant factors";
+const WARN_TEXTURES: &str = "textures other than the base colour (metallic-roughness, normal, \
+                             occlusion, emission, specular, transmission) are not sampled";
+const WARN_NO_TEXCOORDS: &str =
+    "primitives with a textured material but without its TEXCOORD set use the constant colour";
 const WARN_EMISSION: &str = "emission of materials ignored";
 const WARN_ALPHA: &str = "transparency (alpha modes) of materials ignored";
 const WARN_SPOT: &str = "spot lights are loaded as point lights (no cone)";
@@ -179,6 +188,7 @@ pub fn parse(bytes: &[u8], path: &Path, options: &LoadOptions) -> Result<Scene, 
         sink: MeshSink::default(),
         scene: Scene::default(),
         materials: HashMap::new(),
+        images: HashMap::new(),
         directional: Vec::new(),
         warnings,
     };
@@ -225,6 +235,8 @@ struct Loader<'a> {
     scene: Scene,
     /// glTF material index (None: the default material) → index in `scene.materials`.
     materials: HashMap<Option<usize>, u32>,
+    /// glTF image index → index in `scene.textures` (`None`: it could not be used).
+    images: HashMap<usize, Option<u32>>,
     /// Directional lights: direction of travel and colour, placed once the bounds are known.
     directional: Vec<(DVec3, Vec3)>,
     warnings: Vec<String>,
@@ -247,6 +259,7 @@ mod document;
 mod materials;
 mod nodes;
 mod primitives;
+mod textures;
 
 #[cfg(test)]
 mod tests;

@@ -24,8 +24,13 @@ pub mod gltf;
 mod meshes;
 pub mod nff;
 pub mod obj;
+mod textures;
 
 pub use error::LoadError;
+pub use textures::{
+    decode_image, texture_transform, Filter, Texture, TextureRef, Wrap, IDENTITY_TRANSFORM,
+    MAX_IMAGE_FILE_BYTES, MAX_TEXTURE_ALLOC, MAX_TEXTURE_EDGE,
+};
 
 /// Options of the loaders that read files a model references.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -79,6 +84,9 @@ pub struct Material {
     pub transmittance: f32,
     /// Index of refraction of the material's inside against its outside (1: no bending).
     pub ior: f32,
+    /// A texture multiplying `color` (glTF `baseColorTexture`, MTL `map_Kd`), sampled at the
+    /// mesh's [`Mesh::uvs`]; `None` for a constant colour.
+    pub texture: Option<TextureRef>,
 }
 
 impl Material {
@@ -99,6 +107,7 @@ impl Default for Material {
             shine: 0.0,
             transmittance: 0.0,
             ior: 1.0,
+            texture: None,
         }
     }
 }
@@ -142,6 +151,8 @@ pub struct Scene {
     pub materials: Vec<Material>,
     pub meshes: Vec<Mesh>,
     pub spheres: Vec<SphereDesc>,
+    /// Decoded images, each once, referenced by [`Material::texture`].
+    pub textures: Vec<Texture>,
     /// Non-fatal remarks of the loader (ignored statements, skipped features), one per kind.
     pub warnings: Vec<String>,
 }
@@ -156,6 +167,7 @@ impl Default for Scene {
             materials: Vec::new(),
             meshes: Vec::new(),
             spheres: Vec::new(),
+            textures: Vec::new(),
             warnings: Vec::new(),
         }
     }

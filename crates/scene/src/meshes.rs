@@ -1,5 +1,6 @@
 //! Collecting triangles of the OBJ and glTF loaders into few [`Mesh`]es: one open mesh per
-//! material and kind (with or without vertex normals), like the NFF reader.
+//! material and kind (with or without vertex normals, vertex colours, texture coordinates), like
+//! the NFF reader.
 
 use crate::Mesh;
 use glam::Vec3;
@@ -14,11 +15,26 @@ pub(crate) fn usable_normal(n: Vec3) -> bool {
     n.is_finite() && n.length_squared() > 0.0
 }
 
+/// Per-vertex attributes besides positions and normals, each as many as the positions.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Extra<'a> {
+    pub colors: Option<&'a [Vec3]>,
+    pub uvs: Option<&'a [[f32; 2]]>,
+}
+
+/// Which attributes a mesh holds: smooth (normals), colours, texture coordinates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct Kind {
+    smooth: bool,
+    colors: bool,
+    uvs: bool,
+}
+
 #[derive(Debug, Default)]
 pub(crate) struct MeshSink {
     pub meshes: Vec<Mesh>,
-    /// (material, smooth) → index of the open mesh in `meshes`.
-    open: HashMap<(u32, bool), usize>,
+    /// (material, kind) → index of the open mesh in `meshes`.
+    open: HashMap<(u32, Kind), usize>,
     /// Some triangle had a vertex normal of zero length and was made flat.
     pub zero_normals: bool,
 }
@@ -35,7 +51,22 @@ impl MeshSink {
         normals: Option<&[Vec3]>,
         tris: &[[u32; 3]],
     ) {
+        self.add_with(material, positions, normals, Extra::default(), tris);
+    }
+
+    /// [`Self::add`] with vertex colours and texture coordinates (each kept when it has as many
+    /// entries as `positions`): the triangles go to a mesh that has the same attributes.
+    pub fn add_with(
+        &mut self,
+        material: u32,
+        positions: &[Vec3],
+        normals: Option<&[Vec3]>,
+        extra: Extra<'_>,
+        tris: &[[u32; 3]],
+    ) {
         let normals = normals.filter(|n| n.len() == positions.len());
+        let colors = extra.colors.filter(|c| c.len() == positions.len());
+        let uvs = extra.uvs.filter(|c| c.len() == positions.len());
         // Source vertex → index in the smooth [1] or flat [0] target mesh.
         let mut remap: [Vec<u32>; 2] = [Vec::new(), Vec::new()];
         let mut target: [Option<usize>; 2] = [None, None];
@@ -52,7 +83,12 @@ impl MeshSink {
             let mi = match target[k] {
                 Some(mi) => mi,
                 None => {
-                    let mi = self.open_mesh(material, smooth, positions.len());
+                    let kind = Kind {
+                        smooth,
+                        colors: colors.is_some(),
+                        uvs: uvs.is_some(),
+                    };
+                    let mi = self.open_mesh(material, kind, positions.len());
                     target[k] = Some(mi);
                     remap[k] = vec![u32::MAX; positions.len()];
                     mi
@@ -68,6 +104,12 @@ impl MeshSink {
                     if let (Some(dst), Some(src)) = (&mut mesh.normals, normals) {
                         dst.push(src[i as usize]);
                     }
+                    if let (Some(dst), Some(src)) = (&mut mesh.colors, colors) {
+                        dst.push(src[i as usize]);
+                    }
+                    if let (Some(dst), Some(src)) = (&mut mesh.uvs, uvs) {
+                        dst.push(src[i as usize]);
+                    }
                 }
                 *o = *slot;
             }
@@ -75,23 +117,23 @@ impl MeshSink {
         }
     }
 
-    /// The open mesh of (material, smooth) with room for `vertices` more, created when needed.
-    fn open_mesh(&mut self, material: u32, smooth: bool, vertices: usize) -> usize {
-        if let Some(&mi) = self.open.get(&(material, smooth)) {
+    /// The open mesh of (material, kind) with room for `vertices` more, created when needed.
+    fn open_mesh(&mut self, material: u32, kind: Kind, vertices: usize) -> usize {
+        if let Some(&mi) = self.open.get(&(material, kind)) {
             if self.meshes[mi].positions.len() + vertices <= MESH_VERTEX_LIMIT {
                 return mi;
             }
         }
         self.meshes.push(Mesh {
             positions: Vec::new(),
-            normals: smooth.then(Vec::new),
-            colors: None,
-            uvs: None,
+            normals: kind.smooth.then(Vec::new),
+            colors: kind.colors.then(Vec::new),
+            uvs: kind.uvs.then(Vec::new),
             triangles: Vec::new(),
             material,
         });
         let mi = self.meshes.len() - 1;
-        self.open.insert((material, smooth), mi);
+        self.open.insert((material, kind), mi);
         mi
     }
 }

@@ -703,6 +703,7 @@ fn material_from_mtl(m: &tobj::Material) -> (Material, bool) {
         shine: shine.map_or(DEFAULT_SHINE, |s| s.max(0.0)),
         transmittance,
         ior: ior.filter(|&x| x > 0.0).unwrap_or(1.0),
+        texture: None,
     };
     (material, clean)
 }

@@ -45,6 +45,22 @@ pub enum WorldError {
         normals: usize,
         positions: usize,
     },
+    #[error("mesh {mesh}: {count} {what} for {positions} vertices")]
+    AttributeCount {
+        mesh: usize,
+        /// `vertex colours` or `texture coordinates`.
+        what: &'static str,
+        count: usize,
+        positions: usize,
+    },
+    #[error(
+        "material {material}: texture {index} does not exist (the scene has {count} textures)"
+    )]
+    MaterialTexture {
+        material: usize,
+        index: u32,
+        count: usize,
+    },
     #[error("{element}: a coordinate overflows the {precision} the world is built in")]
     Overflow {
         element: String,

@@ -59,6 +59,7 @@ mod film;
 mod orbit;
 mod precision;
 mod stats;
+pub mod texture;
 
 pub use errors::{CameraError, WorldError};
 pub use film::{

@@ -15,6 +15,7 @@ fn mat(color: Vec3, kd: f32, ks: f32, shine: f32) -> Material {
         shine,
         transmittance: 0.0,
         ior: 1.0,
+        texture: None,
     }
 }
 

@@ -257,7 +257,7 @@ impl<'a> Whitted<'a> {
     ) -> Color {
         let m = sh.material;
         if self.ambient != 0.0 {
-            color += m.color * (self.ambient * m.kd);
+            color += sh.surface.base_color * (self.ambient * m.kd);
         }
         if depth >= self.max_depth {
             return color;
@@ -450,7 +450,7 @@ impl Shading<'_> {
     pub(super) fn lit(&self, light: &PointLight, l: Vec3, ndl: Real) -> Color {
         let m = self.material;
         // Geometry in the build's precision, colour in f32.
-        let diffuse = m.color * (m.kd * ndl as f32);
+        let diffuse = self.surface.base_color * (m.kd * ndl as f32);
         let mut spec = 0.0;
         if m.ks > 0.0 {
             let rl = self.refl.dot(l);

@@ -5,8 +5,12 @@ use super::geo::{
     vec3_from_f32, vec3_from_f64, Aabb, Hit, Lanes, PacketHits, Primitive, Ray, RayPacket, Real,
     Sphere, Triangle, Vec3, HIT_POINT_REL_ERROR,
 };
+use crate::texture::Textures;
 use crate::{light_intensity, Color, WorldError};
+use attributes::Attributes;
 use scene::{Material, Scene};
+
+mod attributes;
 
 /// A point light ready for shading: its position and its intensity, the scale of
 /// [`light_intensity`] already applied.
@@ -64,6 +68,10 @@ pub struct SurfacePoint {
     pub shading_normal: Vec3,
     /// Index into [`World::materials`].
     pub material: usize,
+    /// The diffuse colour here: the material's colour times its texture at the hit's texture
+    /// coordinates times the interpolated vertex colour, each where the triangle has it (the
+    /// material's colour alone elsewhere, and on spheres).
+    pub base_color: Color,
 }
 
 /// A scene's primitives flattened for tracing: triangles take indices `0..T`, spheres
@@ -71,7 +79,8 @@ pub struct SurfacePoint {
 ///
 /// Per primitive it keeps a material index (2 bytes, 4 beyond 65 536 materials); smooth
 /// triangles keep their three vertex normals in a side table addressed by sorted runs, so flat
-/// triangles and spheres carry no normal data. Degenerate triangles are kept (they are never
+/// triangles and spheres carry no normal data; texture coordinates (of triangles with a textured
+/// material) and vertex colours are kept the same way (`world/attributes.rs`). Degenerate triangles are kept (they are never
 /// hit), so primitive indices match the scene's order exactly.
 #[derive(Clone, Debug)]
 pub struct World {
@@ -80,6 +89,7 @@ pub struct World {
     material_ids: MaterialIds,
     smooth_runs: Vec<SmoothRun>,
     smooth_normals: Vec<[Vec3; 3]>,
+    attributes: Attributes,
     materials: Vec<Material>,
     lights: Vec<PointLight>,
     /// The lights' colours as given, for rescaling when lights are added.
@@ -116,6 +126,18 @@ impl World {
         let mut mats = Vec::with_capacity(count);
         let mut smooth_runs: Vec<SmoothRun> = Vec::new();
         let mut smooth_normals = Vec::new();
+        for (k, m) in materials.iter().enumerate() {
+            if let Some(t) = m.texture {
+                if t.texture as usize >= scene.textures.len() {
+                    return Err(WorldError::MaterialTexture {
+                        material: k,
+                        index: t.texture,
+                        count: scene.textures.len(),
+                    });
+                }
+            }
+        }
+        let mut attributes = Attributes::new(Textures::new(scene.textures.clone()));
         for (mi, mesh) in scene.meshes.iter().enumerate() {
             if mesh.material as usize >= materials.len() {
                 return Err(WorldError::MeshMaterial {
@@ -162,6 +184,7 @@ impl World {
                 }
             }
             let end = triangles.len() as u32;
+            attributes.add_mesh(mi, mesh, &materials[mesh.material as usize], first)?;
             if mesh.normals.is_some() && end > first {
                 match smooth_runs.last_mut() {
                     Some(last) if last.end == first => last.end = end,
@@ -222,6 +245,7 @@ impl World {
             material_ids,
             smooth_runs,
             smooth_normals,
+            attributes,
             materials,
             lights,
             light_colors,
@@ -313,11 +337,30 @@ impl World {
             + std::mem::size_of_val(self.spheres.as_slice())
     }
 
-    /// Bytes of shading data (materials and normals) the world keeps beyond the primitives.
+    /// Number of decoded texture images.
+    pub fn texture_count(&self) -> usize {
+        self.attributes.texture_count()
+    }
+
+    /// The base colour of material `material` at `hit` (see [`SurfacePoint::base_color`]):
+    /// the side tables are looked at only when the scene has textured or coloured triangles.
+    #[inline]
+    pub fn base_color(&self, material: usize, hit: &Hit) -> Color {
+        let m = &self.materials[material];
+        if self.attributes.is_empty() || hit.prim as usize >= self.triangles.len() {
+            return m.color;
+        }
+        let (u, v) = (hit.u as f32, hit.v as f32);
+        self.attributes.base_color(m, hit.prim, [1.0 - u - v, u, v])
+    }
+
+    /// Bytes of shading data (materials, normals, texture coordinates, vertex colours and
+    /// texels) the world keeps beyond the primitives.
     pub fn shading_bytes(&self) -> usize {
         self.len() * self.material_ids.bytes_per_primitive()
             + self.smooth_runs.len() * std::mem::size_of::<SmoothRun>()
             + self.smooth_normals.len() * std::mem::size_of::<[Vec3; 3]>()
+            + self.attributes.bytes()
     }
 
     /// Whether the surface of `prim` at `s` is convex toward `s.geometric_normal`, so that a
@@ -388,12 +431,14 @@ impl World {
             ng = -ng;
         }
         let n = if n.dot(ng) < 0.0 { -n } else { n };
+        let material = self.material_of(hit.prim);
         SurfacePoint {
             position,
             position_error: HIT_POINT_REL_ERROR * magnitude,
             geometric_normal: ng,
             shading_normal: n,
-            material: self.material_of(hit.prim),
+            material,
+            base_color: self.base_color(material, hit),
         }
     }
 

@@ -89,12 +89,14 @@ impl World {
         );
         for (l, o) in out.iter_mut().enumerate() {
             if tri_lanes >> l & 1 != 0 {
+                let material = self.material_of(hit[l].prim);
                 *o = Some(SurfacePoint {
                     position: position[l],
                     position_error: error[l],
                     geometric_normal: ng[l],
                     shading_normal: n[l],
-                    material: self.material_of(hit[l].prim),
+                    material,
+                    base_color: self.base_color(material, &hit[l]),
                 });
             }
         }

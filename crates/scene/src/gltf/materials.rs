@@ -16,8 +16,7 @@ impl<'a> Loader<'a> {
         }
         let pbr = m.pbr_metallic_roughness();
         let spec = m.specular();
-        let textured = pbr.base_color_texture().is_some()
-            || pbr.metallic_roughness_texture().is_some()
+        let textured = pbr.metallic_roughness_texture().is_some()
             || m.normal_texture().is_some()
             || m.occlusion_texture().is_some()
             || m.emissive_texture().is_some()
@@ -58,6 +57,9 @@ impl<'a> Loader<'a> {
         } else {
             (0.0, 1.0)
         };
+        let texture = pbr
+            .base_color_texture()
+            .and_then(|info| self.base_color_texture(&m, &info));
         let material = Material {
             color: Vec3::new(unit(base[0]), unit(base[1]), unit(base[2])),
             kd: (1.0 - ks) * (1.0 - t),
@@ -65,6 +67,7 @@ impl<'a> Loader<'a> {
             shine: shine.clamp(1.0, 1e4),
             transmittance,
             ior,
+            texture,
         };
         let k = self.scene.materials.len() as u32; // one per glTF material at most, + 1
         self.scene.materials.push(material);

@@ -1,8 +1,13 @@
 //! Mesh primitives: triangle lists, strips and fans (indexed or not) transformed by their
 //! node's world matrix, normals by its cofactor matrix, the winding kept under mirroring, into
-//! one mesh per material and kind.
+//! one mesh per material and kind, with their vertex colours (`COLOR_0`) and, for textured
+//! materials, the texture coordinates the texture uses.
 
-use super::{Loader, WARN_NOT_TRIANGLES, WARN_NO_POSITIONS, WARN_SKINS, WARN_TRAILING_INDICES};
+use super::{
+    Loader, WARN_NOT_TRIANGLES, WARN_NO_POSITIONS, WARN_NO_TEXCOORDS, WARN_SKINS,
+    WARN_TRAILING_INDICES,
+};
+use crate::meshes::Extra;
 use crate::LoadError;
 use ::gltf::accessor::{DataType, Dimensions};
 use ::gltf::mesh::{Mode, Semantic};
@@ -135,7 +140,116 @@ impl<'a> Loader<'a> {
                 .collect::<Vec<Vec3>>()
         });
         let material = self.material(prim.material());
-        self.sink.add(material, &out, normals.as_deref(), &tris);
+        let colors = match prim.get(&Semantic::Colors(0)) {
+            Some(ca) => Some(self.colors(&ca, &context, nv)?),
+            None => None,
+        };
+        let uvs = match self.scene.materials[material as usize].texture {
+            Some(t) => match prim.get(&Semantic::TexCoords(t.tex_coord)) {
+                Some(ta) => Some(self.tex_coords(&ta, &context, t.tex_coord, nv)?),
+                None => {
+                    self.warn(WARN_NO_TEXCOORDS);
+                    None
+                }
+            },
+            None => None,
+        };
+        let extra = Extra {
+            colors: colors.as_deref(),
+            uvs: uvs.as_deref(),
+        };
+        self.sink
+            .add_with(material, &out, normals.as_deref(), extra, &tris);
         Ok(())
+    }
+
+    /// `COLOR_0`: VEC3 or VEC4 (alpha dropped) of floats or normalised unsigned bytes or
+    /// shorts, one per vertex, finite.
+    fn colors(
+        &mut self,
+        a: &::gltf::Accessor<'_>,
+        context: &str,
+        nv: usize,
+    ) -> Result<Vec<Vec3>, LoadError> {
+        let element = format!("{context} (accessor {})", a.index());
+        let n = match a.dimensions() {
+            Dimensions::Vec3 => 3,
+            Dimensions::Vec4 => 4,
+            d => {
+                return Err(self.err(
+                    element,
+                    format!("COLOR_0 must be VEC3 or VEC4, found {d:?}"),
+                ))
+            }
+        };
+        let ok_type = match a.data_type() {
+            DataType::F32 => true,
+            DataType::U8 | DataType::U16 => a.normalized(),
+            _ => false,
+        };
+        if !ok_type {
+            return Err(self.err(
+                element,
+                format!(
+                    "COLOR_0 must be floats or normalized unsigned bytes or shorts, found {:?}{}",
+                    a.data_type(),
+                    if a.normalized() { " (normalized)" } else { "" }
+                ),
+            ));
+        }
+        if a.count() != nv {
+            return Err(self.err(element, format!("{} colours for {nv} positions", a.count())));
+        }
+        let c = self.components(a, context)?;
+        let v: Vec<Vec3> = c
+            .chunks_exact(n)
+            .map(|c| Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32))
+            .collect();
+        if let Some(i) = v.iter().position(|c| !c.is_finite()) {
+            return Err(self.err(
+                format!("{element} vertex {i}"),
+                format!("COLOR_0 {} is not finite", v[i]),
+            ));
+        }
+        Ok(v)
+    }
+
+    /// `TEXCOORD_set`: VEC2 of floats or normalised unsigned bytes or shorts, one per vertex;
+    /// coordinates that are not finite become 0.
+    fn tex_coords(
+        &mut self,
+        a: &::gltf::Accessor<'_>,
+        context: &str,
+        set: u32,
+        nv: usize,
+    ) -> Result<Vec<[f32; 2]>, LoadError> {
+        let element = format!("{context} (accessor {})", a.index());
+        let ok_type = match a.data_type() {
+            DataType::F32 => true,
+            DataType::U8 | DataType::U16 => a.normalized(),
+            _ => false,
+        };
+        if a.dimensions() != Dimensions::Vec2 || !ok_type {
+            return Err(self.err(
+                element,
+                format!(
+                    "TEXCOORD_{set} must be VEC2 floats or normalized unsigned bytes or shorts, \
+                     found {:?} {:?}",
+                    a.dimensions(),
+                    a.data_type()
+                ),
+            ));
+        }
+        if a.count() != nv {
+            return Err(self.err(
+                element,
+                format!("{} texture coordinates for {nv} positions", a.count()),
+            ));
+        }
+        let c = self.components(a, context)?;
+        let finite = |x: f64| if x.is_finite() { x as f32 } else { 0.0 };
+        Ok(c.chunks_exact(2)
+            .map(|c| [finite(c[0]), finite(c[1])])
+            .collect())
     }
 }

@@ -605,9 +605,20 @@ fn material_mapping() {
     assert!((m.ks - ks).abs() < 1e-7 && (m.kd - (1.0 - ks)).abs() < 1e-7);
     assert!((m.shine - 30.0).abs() < 1e-4, "2/α² − 2 with α = 0.25");
     assert_eq!(m.color, Vec3::ONE);
-    for w in [WARN_TEXTURES, WARN_EMISSION] {
-        assert!(s.warnings.iter().any(|x| x == w), "{w}: {:?}", s.warnings);
-    }
+    assert!(
+        s.warnings.iter().any(|x| x == WARN_EMISSION),
+        "{:?}",
+        s.warnings
+    );
+    // The missing image: a warning naming it and the material, and the constant colour.
+    assert!(m.texture.is_none());
+    assert!(
+        s.warnings
+            .iter()
+            .any(|x| x.contains("\"never-read.png\"") && x.contains("material 0")),
+        "{:?}",
+        s.warnings
+    );
 }
 
 /// `KHR_materials_transmission` makes the dielectric share a transmitter, refracted by

@@ -168,6 +168,7 @@ impl Parser<'_> {
             shine,
             transmittance,
             ior,
+            texture: None,
         });
         self.material = Some(index);
         self.flat_mesh = None;

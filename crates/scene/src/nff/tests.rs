@@ -190,7 +190,8 @@ fn materials_apply_to_the_primitives_after_them() {
             ks: 0.0,
             shine: 100000.0,
             transmittance: 0.0,
-            ior: 1.0
+            ior: 1.0,
+            texture: None,
         }
     );
     assert_eq!(s.materials[2].ks, 0.5);

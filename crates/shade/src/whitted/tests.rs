@@ -18,6 +18,7 @@ fn glass(ior: f32) -> Material {
         shine: 1.0,
         transmittance: 1.0,
         ior,
+        texture: None,
     }
 }
 
@@ -30,6 +31,7 @@ fn matte(c: glam::Vec3) -> Material {
         shine: 1.0,
         transmittance: 0.0,
         ior: 1.0,
+        texture: None,
     }
 }
 
