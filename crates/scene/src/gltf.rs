@@ -263,3 +263,5 @@ mod textures;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_textures;

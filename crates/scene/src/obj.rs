@@ -3,15 +3,21 @@
 //! # What is read
 //! - `v` (with an optional `w`, by which the coordinates are divided, or an ignored vertex
 //!   colour), `vn`, `f` (triangles, quads and polygons, fan-triangulated by `tobj`), `mtllib`,
-//!   `usemtl`; `vt` and the texture indices of faces are checked and not used (so a vertex used
-//!   with several texture coordinates stays one vertex); `o`, `g`, `s` and unknown statements
-//!   are ignored.
+//!   `usemtl`; `vt` and the texture indices of faces are checked, and used only under a material
+//!   with a `map_Kd` (elsewhere a vertex used with several texture coordinates stays one
+//!   vertex); `o`, `g`, `s` and unknown statements are ignored.
 //! - One [`Mesh`](crate::Mesh) per material and kind (with or without vertex normals), whatever
 //!   the objects and groups. Triangles whose three vertices have usable normals (`vn` referenced,
 //!   not of zero length) keep them; the others are flat. Exporters such as MeshLab write
 //!   `vn 0 0 0` for "no normal": treated as absent, with a warning.
 //! - No camera and no lights ([`Scene::camera`] is `None`): the renderer frames the model.
-//! - Skipped with a warning: polylines (`l`), faces of fewer than 3 vertices, texture maps.
+//! - Skipped with a warning: polylines (`l`), faces of fewer than 3 vertices, texture maps other
+//!   than `map_Kd`.
+//! - `map_Kd` (the diffuse colour map, multiplying `Kd`) with the faces' `vt` coordinates: see
+//!   `obj/textures.rs`; the image is found beside the library that names it, confined to the
+//!   model's folder like the library (a map outside it, missing or broken, is a warning naming
+//!   it and the material, which keeps its constant colour). Only the faces of such materials keep
+//!   their texture coordinates.
 //!
 //! # MTL → [`Material`]
 //! | MTL | Material |
@@ -83,7 +89,7 @@ const WARN_PARTIAL_NORMALS: &str =
     "some faces of an object have vertex normals and others not: that object is shaded flat";
 const WARN_POLYLINES: &str = "polylines (`l`) skipped: only faces are rendered";
 const WARN_SHORT_FACES: &str = "faces with fewer than 3 vertices skipped";
-const WARN_TEXTURES: &str = "texture maps of the materials are not sampled";
+const WARN_TEXTURES: &str = "texture maps other than map_Kd are not sampled";
 const WARN_NON_FINITE_MTL: &str =
     "material values that are not finite numbers were replaced by defaults";
 const WARN_MTL_REWRITTEN: &str =
@@ -97,7 +103,12 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Scene, LoadError> {
     })?;
     let dir = files::model_dir(path);
     let allow = options.allow_outside_uris;
-    parse(&bytes, path, &|name: &Path| read_mtl(&dir, name, allow))
+    parse_with(
+        &bytes,
+        path,
+        &|name: &Path| read_mtl(&dir, name, allow),
+        &|library, map| textures::read_map(&dir, library, map, allow),
+    )
 }
 
 /// Reads the library `name` of an `mtllib` statement: the file of that name, or else the
@@ -147,6 +158,20 @@ pub fn parse(
     path: &Path,
     mtl: &dyn Fn(&Path) -> Result<Vec<u8>, String>,
 ) -> Result<Scene, LoadError> {
+    parse_with(bytes, path, mtl, &|_, _| {
+        Err("texture files are not read here".to_owned())
+    })
+}
+
+/// [`parse`] with `images`, which returns the bytes of the `map_Kd` image `map` of a material
+/// defined in the library `library` (as the `mtllib` statement names it; `None` when unknown),
+/// or why it cannot: the reason becomes a warning and the material keeps its constant colour.
+pub fn parse_with(
+    bytes: &[u8],
+    path: &Path,
+    mtl: &dyn Fn(&Path) -> Result<Vec<u8>, String>,
+    images: &dyn Fn(Option<&Path>, &Path) -> Result<Vec<u8>, String>,
+) -> Result<Scene, LoadError> {
     let mut warnings = Vec::new();
     let text: Cow<'_, str> = match std::str::from_utf8(bytes) {
         Ok(t) => Cow::Borrowed(t),
@@ -177,14 +202,17 @@ pub fn parse(
         warn(&mut warnings, WARN_SHORT_FACES);
     }
     let strip_colours = scan.coloured > 0 && scan.coloured < scan.vertices;
-    let text = if scan.polylines || strip_colours || scan.texcoord_refs {
-        Cow::Owned(rewrite_obj(&text, strip_colours, scan.texcoord_refs))
+    let rewrite = scan.polylines || strip_colours || scan.texcoord_refs;
+    let first_text = if rewrite {
+        Cow::Owned(rewrite_obj(&text, strip_colours, scan.texcoord_refs, &[]))
     } else {
-        text
+        Cow::Borrowed(&*text)
     };
 
     let notes: RefCell<Vec<String>> = RefCell::new(Vec::new());
     let rewritten_mtl = RefCell::new(false);
+    // Material name → the library (as the `mtllib` statement names it) that defines it.
+    let libraries: RefCell<HashMap<String, std::path::PathBuf>> = RefCell::new(HashMap::new());
     let loader = |name: &Path| -> tobj::MTLLoadResult {
         let fail = |reason: String| {
             notes.borrow_mut().push(format!(
@@ -196,7 +224,16 @@ pub fn parse(
             Ok(bytes) => {
                 let (text, changed) = rewrite_mtl(&bytes);
                 *rewritten_mtl.borrow_mut() |= changed;
-                tobj::load_mtl_buf(&mut text.as_bytes()).inspect_err(|e| fail(e.to_string()))
+                let loaded =
+                    tobj::load_mtl_buf(&mut text.as_bytes()).inspect_err(|e| fail(e.to_string()));
+                if let Ok((ms, _)) = &loaded {
+                    let mut libs = libraries.borrow_mut();
+                    for m in ms {
+                        libs.entry(m.name.clone())
+                            .or_insert_with(|| name.to_path_buf());
+                    }
+                }
+                loaded
             }
             Err(reason) => {
                 fail(reason);
@@ -212,26 +249,39 @@ pub fn parse(
     };
     // Last resort against panics inside tobj (see the module docs): the loader's state is
     // discarded with it, so no broken invariant can be observed.
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        tobj::load_obj_buf(&mut text.as_bytes(), &options, loader)
-    }));
-    let (models, materials) = match result {
-        Ok(Ok(x)) => x,
-        Ok(Err(e)) => {
-            return Err(LoadError::element(
+    let run = |text: &str| {
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            tobj::load_obj_buf(&mut text.as_bytes(), &options, &loader)
+        }));
+        match result {
+            Ok(Ok(x)) => Ok(x),
+            Ok(Err(e)) => Err(LoadError::element(
                 path,
                 "OBJ data",
                 format!("the OBJ reader (tobj) failed: {e}"),
-            ))
-        }
-        Err(_) => {
-            return Err(LoadError::element(
+            )),
+            Err(_) => Err(LoadError::element(
                 path,
                 "OBJ data",
                 "the OBJ reader (tobj) panicked on this input",
-            ))
+            )),
         }
     };
+    let (mut models, mut materials) = run(&first_text)?;
+    // Faces of materials with a `map_Kd` keep their texture coordinates: read again with them
+    // (only then, so that untextured models keep one vertex per position).
+    let textured: Vec<String> = materials
+        .as_deref()
+        .unwrap_or_default()
+        .iter()
+        .filter(|m| m.diffuse_texture.is_some())
+        .map(|m| m.name.clone())
+        .collect();
+    if scan.texcoord_refs && !textured.is_empty() {
+        let again = rewrite_obj(&text, strip_colours, true, &textured);
+        notes.borrow_mut().clear();
+        (models, materials) = run(&again)?;
+    }
     let notes = notes.into_inner();
     let library_failed = !notes.is_empty();
     warnings.extend(notes);
@@ -254,7 +304,9 @@ pub fn parse(
         }
     }
 
+    let libraries = libraries.into_inner();
     let mut scene = Scene::default();
+    let mut maps = textures::Maps::default();
     let mut material_ids: HashMap<Option<usize>, u32> = HashMap::new();
     let mut sink = MeshSink::default();
     for model in &models {
@@ -325,9 +377,20 @@ pub fn parse(
                         if has_texture(source) {
                             warn(&mut warnings, WARN_TEXTURES);
                         }
-                        let (mat, clean) = material_from_mtl(source);
+                        let (mut mat, clean) = material_from_mtl(source);
                         if !clean {
                             warn(&mut warnings, WARN_NON_FINITE_MTL);
+                        }
+                        if let Some(map) = &source.diffuse_texture {
+                            let library = libraries.get(&source.name).map(|p| p.as_path());
+                            mat.texture = maps.texture(
+                                &mut scene,
+                                &mut warnings,
+                                images,
+                                library,
+                                &source.name,
+                                map,
+                            );
                         }
                         mat
                     }
@@ -338,7 +401,20 @@ pub fn parse(
                 k
             }
         };
-        sink.add(material, &positions, normals.as_deref(), &tris);
+        let uvs = match scene.materials[material as usize].texture {
+            Some(_) => textures::uvs(m, positions.len(), &mut warnings),
+            None => None,
+        };
+        match uvs {
+            Some(uvs) => {
+                let extra = crate::meshes::Extra {
+                    colors: None,
+                    uvs: Some(&uvs),
+                };
+                sink.add_with(material, &positions, normals.as_deref(), extra, &tris);
+            }
+            None => sink.add(material, &positions, normals.as_deref(), &tris),
+        }
     }
     if sink.zero_normals {
         warn(&mut warnings, WARN_ZERO_NORMALS);
@@ -571,10 +647,12 @@ fn check(text: &str, path: &Path) -> Result<Scan, LoadError> {
 
 /// The OBJ text without polylines (tobj would fill them as polygons), without vertex colours
 /// when only some vertices have one (tobj then fails on the others), and without the texture
-/// coordinate indices of faces (`7/2/3` → `7//3`): they are not used, and with them tobj's single
-/// index would duplicate every vertex used with several texture coordinates.
-fn rewrite_obj(text: &str, strip_colours: bool, drop_texcoords: bool) -> String {
+/// coordinate indices of faces (`7/2/3` → `7//3`) except under the materials `keep` (those
+/// with a `map_Kd`): elsewhere they are not used, and with them tobj's single index would
+/// duplicate every vertex used with several texture coordinates.
+fn rewrite_obj(text: &str, strip_colours: bool, drop_texcoords: bool, keep: &[String]) -> String {
     let mut out = String::with_capacity(text.len());
+    let mut keeping = false;
     for (i, line) in text.split('\n').enumerate() {
         if i > 0 {
             out.push('\n');
@@ -582,7 +660,12 @@ fn rewrite_obj(text: &str, strip_colours: bool, drop_texcoords: bool) -> String 
         let mut words = line.split_whitespace();
         match words.next() {
             Some("l") => {}
-            Some("f") if drop_texcoords => {
+            Some("usemtl") => {
+                let name = line.split_once(' ').map_or("", |(_, r)| r.trim());
+                keeping = keep.iter().any(|k| k == name);
+                out.push_str(line);
+            }
+            Some("f") if drop_texcoords && !keeping => {
                 out.push('f');
                 for w in words {
                     let mut parts = w.split('/');
@@ -645,7 +728,6 @@ fn rewrite_mtl(bytes: &[u8]) -> (String, bool) {
 fn has_texture(m: &tobj::Material) -> bool {
     [
         &m.ambient_texture,
-        &m.diffuse_texture,
         &m.specular_texture,
         &m.normal_texture,
         &m.shininess_texture,
@@ -707,6 +789,8 @@ fn material_from_mtl(m: &tobj::Material) -> (Material, bool) {
     };
     (material, clean)
 }
+
+mod textures;
 
 #[cfg(test)]
 mod tests;

@@ -31,7 +31,7 @@ fn triangle_bin(indices: [u16; 3]) -> Vec<u8> {
     b
 }
 
-fn base64(bytes: &[u8]) -> String {
+pub(super) fn base64(bytes: &[u8]) -> String {
     const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::new();
     for c in bytes.chunks(3) {
@@ -105,7 +105,7 @@ fn hierarchy() -> (Value, Value) {
     (nodes, json!([0, 2, 3, 4, 5]))
 }
 
-fn glb(json: &[u8], bin: Option<&[u8]>) -> Vec<u8> {
+pub(super) fn glb(json: &[u8], bin: Option<&[u8]>) -> Vec<u8> {
     let pad = |v: &mut Vec<u8>, with: u8| {
         while !v.len().is_multiple_of(4) {
             v.push(with);
@@ -132,7 +132,7 @@ fn glb(json: &[u8], bin: Option<&[u8]>) -> Vec<u8> {
     out
 }
 
-fn temp_dir(name: &str) -> PathBuf {
+pub(super) fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("sahara-scene-gltf-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
