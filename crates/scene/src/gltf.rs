@@ -264,4 +264,4 @@ mod textures;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
-mod tests_textures;
+pub(crate) mod tests_textures;

@@ -95,6 +95,10 @@ const WARN_NON_FINITE_MTL: &str =
 const WARN_MTL_REWRITTEN: &str =
     "some MTL colour statements were incomplete or not plain numbers: completed or ignored";
 
+/// Returns the bytes of the `map_Kd` image (second argument, as written) of a material of the
+/// library named by the first (`None` when unknown), or why it cannot.
+pub type ReadMap<'a> = dyn Fn(Option<&Path>, &Path) -> Result<Vec<u8>, String> + 'a;
+
 /// Loads an OBJ file and the material libraries it names (see the [module](self) docs).
 pub fn load(path: &Path, options: &LoadOptions) -> Result<Scene, LoadError> {
     let bytes = std::fs::read(path).map_err(|source| LoadError::Io {
@@ -170,7 +174,7 @@ pub fn parse_with(
     bytes: &[u8],
     path: &Path,
     mtl: &dyn Fn(&Path) -> Result<Vec<u8>, String>,
-    images: &dyn Fn(Option<&Path>, &Path) -> Result<Vec<u8>, String>,
+    images: &ReadMap<'_>,
 ) -> Result<Scene, LoadError> {
     let mut warnings = Vec::new();
     let text: Cow<'_, str> = match std::str::from_utf8(bytes) {
@@ -251,7 +255,7 @@ pub fn parse_with(
     // discarded with it, so no broken invariant can be observed.
     let run = |text: &str| {
         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            tobj::load_obj_buf(&mut text.as_bytes(), &options, &loader)
+            tobj::load_obj_buf(&mut text.as_bytes(), &options, loader)
         }));
         match result {
             Ok(Ok(x)) => Ok(x),
@@ -794,3 +798,5 @@ mod textures;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_textures;

@@ -45,7 +45,7 @@ impl Maps {
         &mut self,
         scene: &mut Scene,
         warnings: &mut Vec<String>,
-        images: &dyn Fn(Option<&Path>, &Path) -> Result<Vec<u8>, String>,
+        images: &super::ReadMap<'_>,
         library: Option<&Path>,
         material: &str,
         map: &str,
