@@ -207,9 +207,16 @@ fn mtl_mapping_and_one_mesh_per_material() {
     assert_eq!(short.shine, DEFAULT_SHINE);
     let (default, _) = by_colour(Material::default().color);
     assert_eq!(default, Material::default());
-    for w in [WARN_TEXTURES, WARN_MTL_REWRITTEN] {
-        assert!(s.warnings.iter().any(|x| x == w), "{w}: {:?}", s.warnings);
-    }
+    assert!(
+        s.warnings.iter().any(|x| x == WARN_MTL_REWRITTEN),
+        "{:?}",
+        s.warnings
+    );
+    // `map_Kd wood.png` cannot be read through `parse`: a warning naming it and the material.
+    assert!(s
+        .warnings
+        .iter()
+        .any(|w| w.contains("\"wood.png\"") && w.contains("\"short\"")));
     assert!(s.warnings.iter().any(|w| w.contains("\"nothing\"")));
 }
 
