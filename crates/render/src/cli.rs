@@ -92,8 +92,9 @@ pub struct Args {
     #[arg(long, value_name = "X,Y,Z[,R,G,B]", allow_hyphen_values = true,
           value_parser = parse_light)]
     pub light: Vec<LightArg>,
-    /// Read files a model references (glTF buffers, OBJ material libraries) even when they lie
-    /// outside the model's folder (absolute paths, `..`, symbolic links leading out).
+    /// Read files a model references (glTF buffers and images, OBJ material libraries and
+    /// texture maps) even when they lie outside the model's folder (absolute paths, `..`,
+    /// symbolic links leading out).
     #[arg(long)]
     pub allow_outside_uris: bool,
     /// Bounces (reflections or refractions) after the primary ray.

@@ -35,11 +35,12 @@ pub use textures::{
 /// Options of the loaders that read files a model references.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct LoadOptions {
-    /// Read referenced files (glTF buffer URIs, OBJ `mtllib` files) even when they resolve outside
-    /// the model's folder: absolute paths, `file://` URIs, `..` that climbs out of the folder, or
-    /// symbolic links that lead out of it. Off by default, so that a model from elsewhere cannot
-    /// make the loader read arbitrary files; a refused glTF buffer is
-    /// [`LoadError::OutsideUri`], a refused `mtllib` a warning (default materials).
+    /// Read referenced files (glTF buffer and image URIs, OBJ `mtllib` and `map_Kd` files) even
+    /// when they resolve outside the model's folder: absolute paths, `file://` URIs, `..` that
+    /// climbs out of the folder, or symbolic links that lead out of it. Off by default, so that a
+    /// model from elsewhere cannot make the loader read arbitrary files; a refused glTF buffer
+    /// is [`LoadError::OutsideUri`], a refused `mtllib` a warning (default materials), a refused
+    /// image a warning (the material's constant colour).
     pub allow_outside_uris: bool,
 }
 
