@@ -42,8 +42,13 @@ impl Default for Textures {
 }
 
 impl Textures {
+    /// The textures `images`; the table is built only when there are some.
     pub fn new(images: Vec<Texture>) -> Textures {
-        let to_linear = std::array::from_fn(|i| srgb_to_linear(i as f64 / 255.0) as f32);
+        let to_linear = if images.is_empty() {
+            [0.0; 256]
+        } else {
+            std::array::from_fn(|i| srgb_to_linear(i as f64 / 255.0) as f32)
+        };
         Textures { images, to_linear }
     }
 

@@ -344,10 +344,20 @@ impl World {
 
     /// The base colour of material `material` at `hit` (see [`SurfacePoint::base_color`]):
     /// the side tables are looked at only when the scene has textured or coloured triangles.
-    #[inline]
+    #[inline(always)]
     pub fn base_color(&self, material: usize, hit: &Hit) -> Color {
+        if self.attributes.is_empty() {
+            return self.materials[material].color;
+        }
+        self.attributed_base_color(material, hit)
+    }
+
+    /// [`World::base_color`] of a scene with side tables, out of line so that the calls of
+    /// scenes without stay small.
+    #[inline(never)]
+    fn attributed_base_color(&self, material: usize, hit: &Hit) -> Color {
         let m = &self.materials[material];
-        if self.attributes.is_empty() || hit.prim as usize >= self.triangles.len() {
+        if hit.prim as usize >= self.triangles.len() {
             return m.color;
         }
         let (u, v) = (hit.u as f32, hit.v as f32);

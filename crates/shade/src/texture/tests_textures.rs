@@ -109,7 +109,7 @@ fn transform_offset_rotation_scale() {
 
 #[test]
 fn srgb_decoding_is_exact() {
-    let t = Textures::new(Vec::new());
+    let t = four();
     assert_eq!(t.to_linear[0], 0.0);
     assert_eq!(t.to_linear[255], 1.0);
     // Linear segment: 10 / 255 / 12.92.
