@@ -26,17 +26,23 @@ mod meshes;
 pub mod nff;
 pub mod obj;
 pub mod ply;
+mod textures;
 
 pub use error::LoadError;
+pub use textures::{
+    decode_image, texture_transform, Filter, Texture, TextureRef, Wrap, IDENTITY_TRANSFORM,
+    MAX_IMAGE_FILE_BYTES, MAX_TEXTURE_ALLOC, MAX_TEXTURE_EDGE,
+};
 
 /// Options of the loaders that read files a model references.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct LoadOptions {
-    /// Read referenced files (glTF buffer URIs, OBJ `mtllib` files) even when they resolve outside
-    /// the model's folder: absolute paths, `file://` URIs, `..` that climbs out of the folder, or
-    /// symbolic links that lead out of it. Off by default, so that a model from elsewhere cannot
-    /// make the loader read arbitrary files; a refused glTF buffer is
-    /// [`LoadError::OutsideUri`], a refused `mtllib` a warning (default materials).
+    /// Read referenced files (glTF buffer and image URIs, OBJ `mtllib` and `map_Kd` files) even
+    /// when they resolve outside the model's folder: absolute paths, `file://` URIs, `..` that
+    /// climbs out of the folder, or symbolic links that lead out of it. Off by default, so that a
+    /// model from elsewhere cannot make the loader read arbitrary files; a refused glTF buffer
+    /// is [`LoadError::OutsideUri`], a refused `mtllib` a warning (default materials), a refused
+    /// image a warning (the material's constant colour).
     pub allow_outside_uris: bool,
 }
 
@@ -81,6 +87,9 @@ pub struct Material {
     pub transmittance: f32,
     /// Index of refraction of the material's inside against its outside (1: no bending).
     pub ior: f32,
+    /// A texture multiplying `color` (glTF `baseColorTexture`, MTL `map_Kd`), sampled at the
+    /// mesh's [`Mesh::uvs`]; `None` for a constant colour.
+    pub texture: Option<TextureRef>,
 }
 
 impl Material {
@@ -101,6 +110,7 @@ impl Default for Material {
             shine: 0.0,
             transmittance: 0.0,
             ior: 1.0,
+            texture: None,
         }
     }
 }
@@ -144,6 +154,8 @@ pub struct Scene {
     pub materials: Vec<Material>,
     pub meshes: Vec<Mesh>,
     pub spheres: Vec<SphereDesc>,
+    /// Decoded images, each once, referenced by [`Material::texture`].
+    pub textures: Vec<Texture>,
     /// Non-fatal remarks of the loader (ignored statements, skipped features), one per kind.
     pub warnings: Vec<String>,
 }
@@ -158,6 +170,7 @@ impl Default for Scene {
             materials: Vec::new(),
             meshes: Vec::new(),
             spheres: Vec::new(),
+            textures: Vec::new(),
             warnings: Vec::new(),
         }
     }

@@ -31,7 +31,7 @@ fn triangle_bin(indices: [u16; 3]) -> Vec<u8> {
     b
 }
 
-fn base64(bytes: &[u8]) -> String {
+pub(super) fn base64(bytes: &[u8]) -> String {
     const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::new();
     for c in bytes.chunks(3) {
@@ -105,7 +105,7 @@ fn hierarchy() -> (Value, Value) {
     (nodes, json!([0, 2, 3, 4, 5]))
 }
 
-fn glb(json: &[u8], bin: Option<&[u8]>) -> Vec<u8> {
+pub(super) fn glb(json: &[u8], bin: Option<&[u8]>) -> Vec<u8> {
     let pad = |v: &mut Vec<u8>, with: u8| {
         while !v.len().is_multiple_of(4) {
             v.push(with);
@@ -132,7 +132,7 @@ fn glb(json: &[u8], bin: Option<&[u8]>) -> Vec<u8> {
     out
 }
 
-fn temp_dir(name: &str) -> PathBuf {
+pub(super) fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("sahara-scene-gltf-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
@@ -605,9 +605,20 @@ fn material_mapping() {
     assert!((m.ks - ks).abs() < 1e-7 && (m.kd - (1.0 - ks)).abs() < 1e-7);
     assert!((m.shine - 30.0).abs() < 1e-4, "2/α² − 2 with α = 0.25");
     assert_eq!(m.color, Vec3::ONE);
-    for w in [WARN_TEXTURES, WARN_EMISSION] {
-        assert!(s.warnings.iter().any(|x| x == w), "{w}: {:?}", s.warnings);
-    }
+    assert!(
+        s.warnings.iter().any(|x| x == WARN_EMISSION),
+        "{:?}",
+        s.warnings
+    );
+    // The missing image: a warning naming it and the material, and the constant colour.
+    assert!(m.texture.is_none());
+    assert!(
+        s.warnings
+            .iter()
+            .any(|x| x.contains("\"never-read.png\"") && x.contains("material 0")),
+        "{:?}",
+        s.warnings
+    );
 }
 
 /// `KHR_materials_transmission` makes the dielectric share a transmitter, refracted by
