@@ -12,10 +12,7 @@ const BACKGROUND: Vec3 = Vec3::new(0.25, 0.5, 1.0);
 fn scene_with(meshes: Vec<Mesh>, light: Vec3) -> Scene {
     Scene {
         background: BACKGROUND,
-        lights: vec![Light {
-            position: light.into(),
-            color: None,
-        }],
+        lights: vec![Light::whitted(light.into(), None)],
         materials: vec![Material::default()],
         meshes,
         ..Scene::default()

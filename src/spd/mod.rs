@@ -173,10 +173,7 @@ fn empty_scene(view: View, background: V3, lights: &[V3]) -> Scene {
         background: background.f32(),
         lights: lights
             .iter()
-            .map(|p| Light {
-                position: p.dvec(),
-                color: None,
-            })
+            .map(|p| Light::whitted(p.dvec(), None))
             .collect(),
         ..Scene::default()
     }

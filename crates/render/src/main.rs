@@ -257,10 +257,7 @@ fn run(args: &Args) -> Result<(), Failure> {
         scene.lights = args
             .light
             .iter()
-            .map(|l| scene::Light {
-                position: l.position,
-                color: l.color,
-            })
+            .map(|l| scene::Light::whitted(l.position, l.color))
             .collect();
     }
     // The size first: nothing of that size is allocated before it is checked.

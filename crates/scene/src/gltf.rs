@@ -17,12 +17,14 @@
 //!   `|from|` units when larger, along the view direction), `fov_y_deg` = `yfov` in degrees,
 //!   `hither` = `znear`. The aspect ratio is not used (the image size is the renderer's choice).
 //!   Orthographic cameras are skipped with a warning.
-//! - Lights (`KHR_lights_punctual`): point lights at their node's origin with
-//!   `color × intensity` as [`Light::color`] (glTF intensities are physical, in candela; they are
-//!   passed on as they are). Spot lights become point lights (warning: no cone). Directional
-//!   lights become point lights far away against their direction: at the centre of the scene's
-//!   bounding box minus [`DIRECTIONAL_DISTANCE`] bounding-box radii along the light's direction
-//!   (the node's −Z axis), colour × intensity (lux) unchanged, with a warning.
+//! - Lights (`KHR_lights_punctual`), as the extension defines them, with
+//!   [`Falloff::Photometric`](crate::Falloff) and `color × intensity` as
+//!   [`Light::color`](crate::Light): point lights (candela) at their node's origin, spot lights
+//!   (candela) there too, shining along the node's −Z axis with the cone angles clamped to
+//!   `0 <= inner <= outer <= pi/2` (a warning when they were not), and directional lights (lux)
+//!   travelling along the node's −Z axis. `range` is kept for point and spot lights; one that
+//!   is not positive (some exporters write 0 for "none") is taken as no range, with a warning.
+//!   A light whose node gives no finite position or direction is an error naming it.
 //!
 //! # glTF material → [`Material`]
 //! With `m` = metallicFactor, `r` = roughnessFactor (clamped to 0..1) and `F0` the reflectance
@@ -63,16 +65,11 @@ use crate::files;
 use crate::meshes::MeshSink;
 use crate::{LoadError, LoadOptions, Scene};
 use ::gltf::json;
-use glam::{DVec3, Vec3};
 use std::borrow::Cow;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use document::GLB_MAGIC;
-
-/// Distance of the point light standing in for a directional light, in bounding-box radii of the
-/// scene (from the centre of the box).
-pub const DIRECTIONAL_DISTANCE: f32 = 100.0;
 
 /// Largest element count of an accessor without a buffer view (its values are zeros or sparse
 /// substitutions, so nothing in the file bounds its size).
@@ -85,9 +82,10 @@ const WARN_TRAILING_INDICES: &str =
 const WARN_TEXTURES: &str = "textures are not sampled: materials use their constant factors";
 const WARN_EMISSION: &str = "emission of materials ignored";
 const WARN_ALPHA: &str = "transparency (alpha modes) of materials ignored";
-const WARN_SPOT: &str = "spot lights are loaded as point lights (no cone)";
-const WARN_DIRECTIONAL: &str =
-    "directional lights are loaded as far point lights against their direction";
+const WARN_SPOT_CONE: &str =
+    "spot cone angles outside 0 <= inner <= outer <= pi/2 were clamped into that range";
+const WARN_LIGHT_RANGE: &str =
+    "a light range that is not a positive number was taken as no range (infinite)";
 const WARN_ORTHOGRAPHIC: &str = "orthographic cameras skipped";
 const WARN_SEVERAL_CAMERAS: &str = "several cameras: the first one is used";
 const WARN_BAD_CAMERA: &str = "a camera with a degenerate transform or field of view was skipped";
@@ -179,7 +177,6 @@ pub fn parse(bytes: &[u8], path: &Path, options: &LoadOptions) -> Result<Scene, 
         sink: MeshSink::default(),
         scene: Scene::default(),
         materials: HashMap::new(),
-        directional: Vec::new(),
         warnings,
     };
     // The gltf crate's accessors unwrap what its validation checked; should a hostile file still
@@ -225,8 +222,6 @@ struct Loader<'a> {
     scene: Scene,
     /// glTF material index (None: the default material) → index in `scene.materials`.
     materials: HashMap<Option<usize>, u32>,
-    /// Directional lights: direction of travel and colour, placed once the bounds are known.
-    directional: Vec<(DVec3, Vec3)>,
     warnings: Vec<String>,
 }
 

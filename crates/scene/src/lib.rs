@@ -54,12 +54,58 @@ pub struct Camera {
     pub hither: f64,
 }
 
-/// A point light. `color` is `None` when the file gives none: the renderer then chooses the
-/// intensity (the SPD convention is white at 1/sqrt(number of lights)).
+/// A light: where it is, what it emits, and which of two light models it follows ([`Falloff`]).
+///
+/// `color` is `None` when the file gives none: the renderer then chooses the intensity (the SPD
+/// convention is white at 1/sqrt(number of lights)); photometric lights always give it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Light {
+    /// The light's origin; not used by [`LightKind::Directional`] lights (zero there).
     pub position: DVec3,
     pub color: Option<Vec3>,
+    pub kind: LightKind,
+    pub falloff: Falloff,
+}
+
+impl Light {
+    /// An NFF point light: Whitted's model, no falloff.
+    pub fn whitted(position: DVec3, color: Option<Vec3>) -> Light {
+        Light {
+            position,
+            color,
+            kind: LightKind::Point,
+            falloff: Falloff::Whitted,
+        }
+    }
+}
+
+/// The shape of a light's emission (`KHR_lights_punctual`'s light types).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    /// Light in all directions from [`Light::position`].
+    Point,
+    /// Light from [`Light::position`] in a cone about the unit vector `direction` (the way the
+    /// light shines): full within `inner_cone` radians of it, none beyond `outer_cone`, the
+    /// extension's smooth falloff between (`0 <= inner_cone < outer_cone <= pi/2`).
+    Spot {
+        direction: DVec3,
+        inner_cone: f64,
+        outer_cone: f64,
+    },
+    /// Parallel light travelling along the unit vector `direction`, from infinitely far away.
+    Directional { direction: DVec3 },
+}
+
+/// How a light's intensity reaches a surface, and what it means.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Falloff {
+    /// NFF and Whitted's model (the SPD's and the peers' images): the colour arrives
+    /// undiminished at any distance and is scaled by the renderer's `1/sqrt(n)` convention.
+    Whitted,
+    /// `KHR_lights_punctual`'s units: `color` is colour × intensity, in candela for point and
+    /// spot lights (inverse-square falloff, cut off smoothly at `range` when given) and in lux
+    /// for directional lights.
+    Photometric { range: Option<f64> },
 }
 
 /// A Whitted material (NFF `f`): colour, diffuse weight, specular/mirror weight, Phong exponent,

@@ -34,7 +34,7 @@
 //!
 //! let scene = Scene {
 //!     spheres: vec![SphereDesc { center: DVec3::ZERO, radius: 1.0, material: 0 }],
-//!     lights: vec![Light { position: DVec3::new(0.0, 0.0, 5.0), color: None }],
+//!     lights: vec![Light::whitted(DVec3::new(0.0, 0.0, 5.0), None)],
 //!     ..Scene::default()
 //! };
 //! let world = World::new(&scene).unwrap();
@@ -91,7 +91,7 @@ pub mod double;
 pub mod single;
 
 pub use single::{
-    count_work, count_work_window, render, render_rows, render_window, Camera, PointLight,
+    count_work, count_work_window, render, render_rows, render_window, Camera, Light, Shape,
     SurfacePoint, Whitted, World, FRAMING_FOV_Y_DEG,
 };
 

@@ -10,6 +10,7 @@
 use super::{acc, geo, Marker};
 
 mod camera;
+mod lights;
 mod precision_impl;
 mod render;
 mod whitted;
@@ -18,6 +19,7 @@ mod world;
 mod world_packet;
 
 pub use camera::{Camera, FRAMING_FOV_Y_DEG};
+pub use lights::{Light, Shape};
 pub use render::{count_work, count_work_window, render, render_rows, render_window};
 pub use whitted::Whitted;
-pub use world::{PointLight, SurfacePoint, World};
+pub use world::{SurfacePoint, World};

@@ -57,10 +57,7 @@ fn ground(s: f32, material: u32) -> Mesh {
 }
 
 fn light(p: Vec3) -> Light {
-    Light {
-        position: p.into(),
-        color: None,
-    }
+    Light::whitted(p.into(), None)
 }
 
 fn sphere(c: Vec3, r: f32, material: u32) -> SphereDesc {

@@ -1,4 +1,5 @@
-//! The Whitted integrator: hard shadows from point lights, Lambert plus Phong, mirror
+//! The Whitted integrator: hard shadows from point lights (and the spot and directional lights
+//! of `lights.rs`), Lambert plus Phong, mirror
 //! reflection, following the peers' shading (`embree_whitted.c`, `nff2pov.py`) term for term,
 //! and refraction through transmitters (T. Whitted, "An Improved Illumination Model for Shaded
 //! Display", CACM 23(6), 1980), which the peers do not render.
@@ -37,7 +38,8 @@
 
 use super::acc::{Accel, Counter, PrimitiveSet, Query};
 use super::geo::{offset_ray_origin, offset_ray_origin_through, Hit, Ray, Real, Vec3};
-use super::{Camera, PointLight, SurfacePoint, World};
+use super::lights::{Light, LightSample};
+use super::{Camera, SurfacePoint, World};
 use crate::stats::{ByKind, Tally};
 use crate::{Color, Settings};
 use accel::SKIP_NONE;
@@ -179,7 +181,7 @@ impl<'a> Whitted<'a> {
         let sh = self.shading(ray, &hit);
         let mut color = Color::ZERO;
         for (li, light) in w.lights().iter().enumerate() {
-            let Some(ls) = sh.toward(light) else {
+            let Some(ls) = light.sample(&sh) else {
                 continue;
             };
             tally.rays.shadow += 1;
@@ -211,7 +213,7 @@ impl<'a> Whitted<'a> {
                 tally.hits.shadow += 1;
                 continue;
             }
-            color += sh.lit(light, ls.l, ls.ndl);
+            color += light.shade(&sh, ls.l, ls.ndl, ls.falloff);
         }
         self.ambient_and_secondary(&sh, color, depth, tally, occluders)
     }
@@ -351,16 +353,6 @@ pub(super) enum Transmitted {
     Nothing,
 }
 
-/// A light as seen from a surface point: its direction `l`, the cosine `n·l`, and the shadow
-/// ray toward it, which ends at `t_max`.
-#[derive(Clone, Copy)]
-struct LightSample {
-    l: Vec3,
-    ndl: Real,
-    ray: Ray,
-    t_max: Real,
-}
-
 /// A shadow ray whose direction `d` has `n_g·d` above this moves away from the tangent plane
 /// ([`Shading::cannot_occlude`]).
 pub(super) const AWAY_FROM_PLANE: Real = 16.0 * Real::EPSILON;
@@ -417,10 +409,10 @@ impl Shading<'_> {
         }
     }
 
-    /// The shadow ray toward `light`, or `None` when the light is behind the surface (or at
-    /// the point itself).
+    /// The shadow ray toward the position of `light`, or `None` when the light is behind the
+    /// surface (or at the point itself); the sample's falloff is 1.
     #[inline]
-    fn toward(&self, light: &PointLight) -> Option<LightSample> {
+    pub(super) fn toward(&self, light: &Light) -> Option<LightSample> {
         let s = &self.surface;
         // Shading sees the light from the surface point itself; only the shadow ray starts at
         // the offset origin (an offset can be large against a light that grazes the surface,
@@ -441,13 +433,14 @@ impl Shading<'_> {
             ndl,
             ray: Ray::new(self.origin, to_light / dist),
             t_max: dist * (1.0 - SHADOW_SHORTEN),
+            falloff: 1.0,
         })
     }
 
-    /// What an unoccluded `light` adds, seen in direction `l` at cosine `ndl`:
-    /// `I (Kd C (n·L) + Ks max(0, R·L)^shine)`.
+    /// What an unoccluded Whitted `light` adds, seen in direction `l` at cosine `ndl`:
+    /// `I (Kd C (n·L) + Ks max(0, R·L)^shine)` (photometric lights: `lights.rs`).
     #[inline]
-    pub(super) fn lit(&self, light: &PointLight, l: Vec3, ndl: Real) -> Color {
+    pub(super) fn lit(&self, light: &Light, l: Vec3, ndl: Real) -> Color {
         let m = self.material;
         // Geometry in the build's precision, colour in f32.
         let diffuse = m.color * (m.kd * ndl as f32);

@@ -6,10 +6,11 @@ use super::acc::{Counter, LaneMask, PrimitiveSet, Query, LANES};
 use super::geo::{
     lane_vec3s, offset_ray_origin_lanes, vec3_lanes, Hit, Lanes, Ray, RayPacket, Real, Vec3,
 };
+use super::lights::Light;
 use super::whitted::{
     count_hit, Kind, Shading, AWAY_FROM_PLANE, NO_OCCLUDER, OCCLUDERS, SHADOW_SHORTEN,
 };
-use super::{Camera, PointLight, SurfacePoint, Whitted};
+use super::{Camera, SurfacePoint, Whitted};
 use crate::stats::Tally;
 use crate::Color;
 use accel::SKIP_NONE;
@@ -168,7 +169,11 @@ impl<'a> Whitted<'a> {
             w.lights()
         };
         for (li, light) in lights.iter().enumerate() {
-            let samples = points.toward(light);
+            let samples = if light.is_whitted_point() {
+                points.toward(light)
+            } else {
+                LightLanes::sampled(light, &shading, points.live)
+            };
             if samples.lit == 0 {
                 continue;
             }
@@ -229,7 +234,7 @@ impl<'a> Whitted<'a> {
                 if occluded >> l & 1 != 0 {
                     tally.hits.shadow += 1;
                 } else {
-                    color[l] += sh.lit(light, samples.l[l], samples.ndl[l]);
+                    color[l] += samples.shade(light, sh, l);
                 }
             }
         }
@@ -267,6 +272,59 @@ struct LightLanes {
     /// Lanes whose shadow ray moves away from the tangent plane ([`Shading::cannot_occlude`]'s
     /// test).
     away: LaneMask,
+    /// Per lane, the sample's falloff (`lights.rs`'s `LightSample`), when the light is not a
+    /// Whitted point light.
+    falloff: Option<[f32; LANES]>,
+}
+
+impl LightLanes {
+    /// The samples of a light other than a Whitted point light, lane by lane with the scalar
+    /// integrator's own [`Light::sample`] (so the same samples and shadow rays, bit for bit),
+    /// for the lanes of `live` with a shading frame.
+    fn sampled(light: &Light, shading: &[Option<Shading>; LANES], live: LaneMask) -> LightLanes {
+        let mut lit: LaneMask = 0;
+        let mut away: LaneMask = 0;
+        let mut l = [Vec3::ZERO; LANES];
+        let mut ndl = [0.0; LANES];
+        let mut t_max = [0.0; LANES];
+        let mut falloff = [0.0; LANES];
+        // Lanes without a sample keep a valid ray that is never traced.
+        let mut rays = [Ray::new(Vec3::ZERO, Vec3::Z); LANES];
+        for (lane, sh) in shading.iter().enumerate() {
+            let Some(sh) = sh.as_ref().filter(|_| live >> lane & 1 != 0) else {
+                continue;
+            };
+            let Some(s) = light.sample(sh) else {
+                continue;
+            };
+            lit |= 1 << lane;
+            if sh.surface.geometric_normal.dot(s.ray.dir) > AWAY_FROM_PLANE {
+                away |= 1 << lane;
+            }
+            (l[lane], ndl[lane], t_max[lane]) = (s.l, s.ndl, s.t_max);
+            falloff[lane] = s.falloff;
+            rays[lane] = s.ray;
+        }
+        LightLanes {
+            lit,
+            l,
+            ndl,
+            packet: RayPacket::new(&rays, lit),
+            t_max,
+            away,
+            falloff: Some(falloff),
+        }
+    }
+
+    /// What `light` adds at lane `lane` (shading frame `sh`) when its shadow ray is
+    /// unoccluded: [`Light::shade`] of the lane's sample (Whitted point lights: the peers' term).
+    #[inline]
+    fn shade(&self, light: &Light, sh: &Shading, lane: usize) -> Color {
+        match self.falloff {
+            None => sh.lit(light, self.l[lane], self.ndl[lane]),
+            Some(f) => light.shade(sh, self.l[lane], self.ndl[lane], f[lane]),
+        }
+    }
 }
 
 impl ShadingLanes {
@@ -275,7 +333,7 @@ impl ShadingLanes {
     /// samples and shadow rays; the divisions and square roots, a good part of a shadow
     /// packet's cost, run four at once, and the rays go to the accelerator as lanes.
     #[inline]
-    fn toward(&self, light: &PointLight) -> LightLanes {
+    fn toward(&self, light: &Light) -> LightLanes {
         let zero = Lanes::splat(0.0);
         let lp = light.position.to_array();
         let from_light = |p: &[Lanes; 3]| [0, 1, 2].map(|a| Lanes::splat(lp[a]) - p[a]);
@@ -299,6 +357,7 @@ impl ShadingLanes {
             packet: RayPacket::from_lanes(self.origin, dir, inv_dir, lit),
             t_max: (dist * Lanes::splat(1.0 - SHADOW_SHORTEN)).to_array(),
             away,
+            falloff: None,
         }
     }
 }

@@ -5,16 +5,9 @@ use super::geo::{
     vec3_from_f32, vec3_from_f64, Aabb, Hit, Lanes, PacketHits, Primitive, Ray, RayPacket, Real,
     Sphere, Triangle, Vec3, HIT_POINT_REL_ERROR,
 };
+use super::lights::{Light, Shape};
 use crate::{light_intensity, Color, WorldError};
 use scene::{Material, Scene};
-
-/// A point light ready for shading: its position and its intensity, the scale of
-/// [`light_intensity`] already applied.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PointLight {
-    pub position: Vec3,
-    pub intensity: Color,
-}
 
 /// Per-primitive material indices, two bytes each while the scene has at most 65 536 materials.
 #[derive(Clone, Debug)]
@@ -81,8 +74,9 @@ pub struct World {
     smooth_runs: Vec<SmoothRun>,
     smooth_normals: Vec<[Vec3; 3]>,
     materials: Vec<Material>,
-    lights: Vec<PointLight>,
-    /// The lights' colours as given, for rescaling when lights are added.
+    lights: Vec<Light>,
+    /// The lights' colours as given, for rescaling the Whitted ones when lights are added
+    /// (`None` also for photometric lights, which are not rescaled).
     light_colors: Vec<Option<Color>>,
     background: Color,
     bounds: Aabb,
@@ -197,16 +191,16 @@ impl World {
             MaterialIds::Wide(mats)
         };
 
+        let whitted = scene
+            .lights
+            .iter()
+            .filter(|l| l.falloff == scene::Falloff::Whitted)
+            .count();
         let mut lights = Vec::with_capacity(scene.lights.len());
         for (li, l) in scene.lights.iter().enumerate() {
-            let position = vec3_from_f64(l.position);
-            if !position.is_finite() {
-                return Err(overflow(format!("light {li}")));
-            }
-            lights.push(PointLight {
-                position,
-                intensity: light_intensity(l.color, scene.lights.len()),
-            });
+            let light =
+                Light::from_scene(l, whitted).ok_or_else(|| overflow(format!("light {li}")))?;
+            lights.push(light);
         }
         let light_colors = scene.lights.iter().map(|l| l.color).collect();
 
@@ -254,21 +248,30 @@ impl World {
         &self.materials
     }
 
-    pub fn lights(&self) -> &[PointLight] {
+    pub fn lights(&self) -> &[Light] {
         &self.lights
     }
 
-    /// Adds a point light (a scene without lights gets a headlight this way); the intensities
-    /// of all lights are rescaled by [`light_intensity`] for the new count.
+    /// Adds a Whitted point light (a scene without lights gets a headlight this way); the
+    /// intensities of all Whitted lights are rescaled by [`light_intensity`] for their new
+    /// count (photometric lights keep theirs).
     pub fn add_light(&mut self, position: Vec3, color: Option<Color>) {
         self.light_colors.push(color);
-        self.lights.push(PointLight {
+        self.lights.push(Light {
             position,
             intensity: Color::ZERO,
+            shape: Shape::Point,
+            photometric: None,
         });
-        let n = self.lights.len();
+        let n = self
+            .lights
+            .iter()
+            .filter(|l| l.photometric.is_none())
+            .count();
         for (l, c) in self.lights.iter_mut().zip(&self.light_colors) {
-            l.intensity = light_intensity(*c, n);
+            if l.photometric.is_none() {
+                l.intensity = light_intensity(*c, n);
+            }
         }
     }
 
@@ -685,10 +688,10 @@ mod tests {
     #[test]
     fn added_lights_rescale_all_intensities() {
         let mut w = World::new(&Scene {
-            lights: vec![scene::Light {
-                position: DVec3::X,
-                color: Some(Color::new(1.0, 0.0, 0.0)),
-            }],
+            lights: vec![scene::Light::whitted(
+                DVec3::X,
+                Some(Color::new(1.0, 0.0, 0.0)),
+            )],
             ..Scene::default()
         })
         .unwrap();
@@ -698,9 +701,11 @@ mod tests {
         assert_eq!(w.lights()[0].intensity, Color::new(s, 0.0, 0.0));
         assert_eq!(
             w.lights()[1],
-            PointLight {
+            Light {
                 position: Vec3::Y,
-                intensity: Color::splat(s)
+                intensity: Color::splat(s),
+                shape: Shape::Point,
+                photometric: None,
             }
         );
     }

@@ -1,13 +1,14 @@
-//! Cameras and lights: the first perspective camera's view, `KHR_lights_punctual` point and
-//! spot lights at their node's origin, and directional lights placed far against their
-//! direction once the scene's bounds are known.
+//! Cameras and lights: the first perspective camera's view, and `KHR_lights_punctual` lights
+//! (point, spot, directional) placed by their node's transform, in the extension's photometric
+//! units ([`Falloff::Photometric`]).
 
 use super::{
-    Loader, DIRECTIONAL_DISTANCE, WARN_BAD_CAMERA, WARN_DIRECTIONAL, WARN_ORTHOGRAPHIC,
-    WARN_SEVERAL_CAMERAS, WARN_SPOT,
+    Loader, WARN_BAD_CAMERA, WARN_LIGHT_RANGE, WARN_ORTHOGRAPHIC, WARN_SEVERAL_CAMERAS,
+    WARN_SPOT_CONE,
 };
-use crate::{Camera, Light, LoadError};
+use crate::{Camera, Falloff, Light, LightKind, LoadError};
 use glam::{DMat4, DVec3, Vec3};
+use std::f64::consts::FRAC_PI_2;
 
 impl<'a> Loader<'a> {
     pub(super) fn camera(&mut self, camera: &::gltf::Camera<'_>, world: &DMat4) {
@@ -54,6 +55,9 @@ impl<'a> Loader<'a> {
         }
     }
 
+    /// A `KHR_lights_punctual` light of node `node`, placed by the node's `world` matrix: point
+    /// and spot lights at its origin, spot and directional lights along its −Z axis (scale
+    /// changes neither the cone nor the intensity, as the extension says).
     pub(super) fn light(
         &mut self,
         node: usize,
@@ -61,63 +65,59 @@ impl<'a> Loader<'a> {
         world: &DMat4,
     ) -> Result<(), LoadError> {
         use ::gltf::khr_lights_punctual::Kind;
+        let element = || format!("light {} (node {node})", light.index());
         let colour = Vec3::from(light.color()).max(Vec3::ZERO) * light.intensity().max(0.0);
         if !colour.is_finite() {
+            return Err(self.err(element(), "colour × intensity is not finite"));
+        }
+        let range = match light.range() {
+            Some(r) if r > 0.0 && r.is_finite() => Some(f64::from(r)),
+            Some(_) => {
+                self.warn(WARN_LIGHT_RANGE);
+                None
+            }
+            None => None,
+        };
+        let falloff = Falloff::Photometric { range };
+        let direction = world.transform_vector3(DVec3::NEG_Z).normalize_or_zero();
+        let position = world.transform_point3(DVec3::ZERO);
+        let (kind, position) = match light.kind() {
+            Kind::Directional => (LightKind::Directional { direction }, DVec3::ZERO),
+            Kind::Point => (LightKind::Point, position),
+            Kind::Spot {
+                inner_cone_angle,
+                outer_cone_angle,
+            } => {
+                let outer = f64::from(outer_cone_angle).clamp(0.0, FRAC_PI_2);
+                let inner = f64::from(inner_cone_angle).clamp(0.0, outer);
+                if outer != f64::from(outer_cone_angle) || inner != f64::from(inner_cone_angle) {
+                    self.warn(WARN_SPOT_CONE);
+                }
+                let kind = LightKind::Spot {
+                    direction,
+                    inner_cone: inner,
+                    outer_cone: outer,
+                };
+                (kind, position)
+            }
+        };
+        let usable = match kind {
+            LightKind::Point => position.is_finite(),
+            LightKind::Spot { direction, .. } => position.is_finite() && direction != DVec3::ZERO,
+            LightKind::Directional { direction } => direction != DVec3::ZERO,
+        };
+        if !usable {
             return Err(self.err(
-                format!("light {} (node {node})", light.index()),
-                "colour × intensity is not finite",
+                element(),
+                "the node's transform gives no finite position or direction",
             ));
         }
-        let position = world.transform_point3(DVec3::ZERO);
-        match light.kind() {
-            Kind::Point | Kind::Spot { .. } => {
-                if matches!(light.kind(), Kind::Spot { .. }) {
-                    self.warn(WARN_SPOT);
-                }
-                if !position.is_finite() {
-                    return Err(self.err(
-                        format!("light {} (node {node})", light.index()),
-                        "the position is not finite",
-                    ));
-                }
-                self.scene.lights.push(Light {
-                    position,
-                    color: Some(colour),
-                });
-            }
-            Kind::Directional => {
-                self.warn(WARN_DIRECTIONAL);
-                let dir = world.transform_vector3(DVec3::NEG_Z).normalize_or_zero();
-                if dir != DVec3::ZERO {
-                    self.directional.push((dir, colour));
-                }
-            }
-        }
+        self.scene.lights.push(Light {
+            position,
+            color: Some(colour),
+            kind,
+            falloff,
+        });
         Ok(())
-    }
-
-    /// Directional lights as point lights far against their direction (see the module docs).
-    pub(super) fn place_directional_lights(&mut self) {
-        if self.directional.is_empty() {
-            return;
-        }
-        let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-        for m in &self.scene.meshes {
-            for p in &m.positions {
-                lo = lo.min(*p);
-                hi = hi.max(*p);
-            }
-        }
-        let centre = (lo + hi) * 0.5;
-        let radius = ((hi - lo).length() * 0.5).max(1e-3);
-        for (dir, colour) in std::mem::take(&mut self.directional) {
-            let position = centre - dir * radius * f64::from(DIRECTIONAL_DISTANCE);
-            if position.is_finite() {
-                self.scene.lights.push(Light {
-                    position,
-                    color: Some(colour),
-                });
-            }
-        }
     }
 }

@@ -69,7 +69,6 @@ impl<'a> Loader<'a> {
                 path: self.path.to_path_buf(),
             });
         }
-        self.place_directional_lights();
         self.scene.warnings = std::mem::take(&mut self.warnings);
         Ok(())
     }

@@ -4,7 +4,7 @@
 
 use super::document::{CHUNK_BIN, CHUNK_JSON};
 use super::*;
-use glam::DVec3;
+use glam::{DVec3, Vec3};
 use proptest::prelude::*;
 use serde_json::{json, Value};
 
@@ -212,15 +212,15 @@ fn check_hierarchy(s: &Scene) {
     assert_near(s.lights[0].position, Vec3::new(1.0, 2.0, 3.0));
     assert_near(s.lights[0].color.unwrap(), Vec3::new(2.0, 1.0, 0.5));
     assert_near(s.lights[1].position, Vec3::new(0.0, 5.0, 0.0));
-    // Directional, travelling along −Z: far on the +Z side of the triangle's box.
-    let (lo, hi) = (DVec3::new(8.0, 0.0, 2.0), DVec3::new(10.0, 2.0, 2.0));
-    let radius = (hi - lo).length() / 2.0;
-    let expected = (lo + hi) / 2.0 + DVec3::Z * radius * f64::from(DIRECTIONAL_DISTANCE);
-    assert!((s.lights[2].position - expected).length() < 1e-3);
+    assert!(matches!(s.lights[1].kind, crate::LightKind::Spot { .. }));
+    // Directional, travelling along the node's −Z.
+    assert_eq!(
+        s.lights[2].kind,
+        crate::LightKind::Directional {
+            direction: DVec3::NEG_Z
+        }
+    );
     assert_near(s.lights[2].color.unwrap(), Vec3::splat(3.0));
-    for w in [WARN_SPOT, WARN_DIRECTIONAL] {
-        assert!(s.warnings.iter().any(|x| x == w), "{w}: {:?}", s.warnings);
-    }
     // Smooth metal: a mirror.
     let mat = s.materials[m.material as usize];
     assert_eq!(

@@ -125,7 +125,7 @@ impl Parser<'_> {
         } else {
             None
         };
-        self.scene.lights.push(Light { position, color });
+        self.scene.lights.push(Light::whitted(position, color));
         Ok(())
     }
 

@@ -154,18 +154,9 @@ fn lights_with_and_without_colour() {
     assert_eq!(
         s.lights,
         vec![
-            Light {
-                position: DVec3::new(4.0, 3.0, 2.0),
-                color: None
-            },
-            Light {
-                position: DVec3::new(1.0, -4.0, 4.0),
-                color: Some(Vec3::new(0.5, 0.25, 1.0))
-            },
-            Light {
-                position: DVec3::new(-3.0, 1.0, 5.0),
-                color: None
-            },
+            Light::whitted(DVec3::new(4.0, 3.0, 2.0), None),
+            Light::whitted(DVec3::new(1.0, -4.0, 4.0), Some(Vec3::new(0.5, 0.25, 1.0))),
+            Light::whitted(DVec3::new(-3.0, 1.0, 5.0), None),
         ]
     );
     // The colour may follow on the next line; a light at the end of the file has none.

@@ -113,10 +113,7 @@ fn sphere_scene(ior: f32) -> Scene {
             material: 0,
         }],
         // Off to the side, so the wall behind the sphere is lit past it.
-        lights: vec![Light {
-            position: DVec3::new(4.0, 4.0, 0.0),
-            color: None,
-        }],
+        lights: vec![Light::whitted(DVec3::new(4.0, 4.0, 0.0), None)],
         background: glam::Vec3::new(0.0, 0.0, 0.3),
         ..Scene::default()
     }
@@ -239,10 +236,7 @@ fn past_the_critical_angle_the_transmitted_ray_is_reflected() {
         materials: vec![m],
         meshes: slab(0.5, 0),
         // Inside the slab, so that its inner faces are lit.
-        lights: vec![Light {
-            position: DVec3::new(-0.2, 0.0, -0.1),
-            color: None,
-        }],
+        lights: vec![Light::whitted(DVec3::new(-0.2, 0.0, -0.1), None)],
         background: glam::Vec3::new(0.2, 0.4, 0.6),
         ..Scene::default()
     };
