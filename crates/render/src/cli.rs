@@ -115,6 +115,12 @@ pub struct Args {
     /// Write linear values to PNG, without the sRGB curve (as the peer renderers do).
     #[arg(long)]
     pub linear_png: bool,
+    /// Scale the image by 2^EV before writing it (before the sRGB curve for PNG; EXR pixels
+    /// are scaled too, and the exposure is part of their identity): for photometric glTF
+    /// lights, whose radiances are in physical units. A finite number in -100..=100.
+    #[arg(long, value_name = "EV", default_value_t = 0.0, allow_hyphen_values = true,
+          value_parser = crate::exposure::parse_exposure)]
+    pub exposure: f32,
     /// Write render statistics as JSON to this file.
     #[arg(long, value_name = "FILE.json")]
     pub stats: Option<PathBuf>,

@@ -3,6 +3,7 @@
 //! `render SCENE.{nff,obj,gltf,glb} [-o OUT.png|OUT.exr] [--accel KIND] [--width W]
 //! [--height H] [--camera FROM,AT,UP,FOV] [--light X,Y,Z[,R,G,B]]... [--allow-outside-uris]
 //! [--precision f32|f64] [--spp N] [--depth D] [--ambient K] [--threads N] [--linear-png]
+//! [--exposure EV]
 //! [--stats FILE.json] [--quiet] [--crop X0,X1,Y0,Y1 | --pixel-bounds X0,X1,Y0,Y1 | --tiles N
 //! --tile I] [--frames N --orbit DEGREES [--frame K]]`, and
 //! `render assemble -o OUT.exr|OUT.png [--stats OUT.json] [--linear-png] TILE.exr...`
@@ -21,6 +22,7 @@ mod assemble;
 mod atomic;
 mod cli;
 mod crop;
+mod exposure;
 mod frames;
 mod interrupt;
 mod job;
@@ -338,9 +340,10 @@ fn run(args: &Args) -> Result<(), Failure> {
             .map(|_| stats_document(args, &outcome, (width, height), cropped.then_some(window)));
         let id = (format == Format::Exr)
             .then(|| identity(args, scene_digest, outcome.frame, (width, height)));
+        let exposed = exposure::exposed(&outcome.rendered.film, args.exposure);
         write_outputs(
             &path,
-            &outcome.rendered.film,
+            exposed.as_ref().unwrap_or(&outcome.rendered.film),
             &placement,
             format,
             args.linear_png,
@@ -378,9 +381,9 @@ fn fnv1a64(bytes: &[u8]) -> u64 {
 /// rendered on one machine, which `render assemble` reproduces byte for byte) and tiles of
 /// different frames or renders differ. In: the scene file's name, size and FNV-1a hash
 /// (`digest`), the frame's number, the sequence's length and orbit, the image size, spp,
-/// depth, precision, ambient and the `--camera` and `--light` overrides. Out: the window or
-/// tile (tiles of one frame share the identity), the tree and its parameters (none, bsp and
-/// kd give the same pixels), threads and output paths.
+/// depth, precision, ambient, the `--camera` and `--light` overrides and a non-zero
+/// `--exposure`. Out: the window or tile (tiles of one frame share the identity), the tree and
+/// its parameters (none, bsp and kd give the same pixels), threads and output paths.
 fn identity(args: &Args, digest: (u64, u64), frame: Frame, (width, height): (u32, u32)) -> String {
     let name = args
         .scene
@@ -402,6 +405,9 @@ fn identity(args: &Args, digest: (u64, u64), frame: Frame, (width, height): (u32
     }
     for l in &args.light {
         s.push_str(&format!(" light={l:?}"));
+    }
+    if args.exposure != 0.0 {
+        s.push_str(&format!(" exposure={:?}", args.exposure));
     }
     s
 }

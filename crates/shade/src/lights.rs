@@ -212,3 +212,6 @@ impl Light {
         irradiance * brdf
     }
 }
+
+#[cfg(test)]
+mod tests;
