@@ -76,13 +76,14 @@ fn triangle_bin() -> Vec<u8> {
 }
 
 /// A glTF with the triangle (default material: matte white), a perspective camera at
-/// (0.3, 0.3, 3) looking down −Z at it, and a white point light at (0.3, 0.3, 2).
+/// (0.3, 0.3, 3) looking down −Z at it, and a white point light of 4 pi cd at (0.3, 0.3, 2),
+/// which gives the matte white under it radiance 1 (4 pi cd / 2² / pi).
 fn triangle_gltf(buffer_uri: &str) -> String {
     json!({
         "asset": {"version": "2.0"},
         "extensionsUsed": ["KHR_lights_punctual"],
         "extensions": {"KHR_lights_punctual": {"lights": [
-            {"type": "point", "color": [1.0, 1.0, 1.0], "intensity": 1.0}
+            {"type": "point", "color": [1.0, 1.0, 1.0], "intensity": 12.566371}
         ]}},
         "scene": 0,
         "scenes": [{"nodes": [0, 1, 2]}],
