@@ -245,3 +245,5 @@ mod primitives;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_lights;

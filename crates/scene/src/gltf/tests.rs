@@ -732,6 +732,8 @@ const REPLACEMENTS: &[&str] = &[
     "{\"light\":0}",
     "\"spot\"",
     "\"directional\"",
+    "\"range\"",
+    "\"outerConeAngle\"",
     "\"orthographic\"",
     ",",
     ":",
