@@ -1,6 +1,6 @@
 //! Plain scene description and its loaders (NFF, OBJ/MTL, glTF); no rendering.
 //!
-//! This crate owns [`Scene`] (camera, point lights, materials, triangle meshes, spheres,
+//! This crate owns [`Scene`] (camera, lights, materials, triangle meshes, spheres,
 //! background) as plain data, and the loaders that fill it from files with errors that name the
 //! file, the line or element, and what was expected.
 //!

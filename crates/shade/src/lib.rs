@@ -7,7 +7,8 @@
 //!   bounds when the scene has no camera; [`orbit`] turns a view about its look-at point, for
 //!   frame sequences;
 //! - [`Whitted`]: the integrator (hard shadows, Lambert + Phong, mirror reflection), matching
-//!   the peer renderers' shading term for term, and refraction through transmitters (NFF's `T`
+//!   the peer renderers' shading term for term for NFF's lights, and glTF's photometric point,
+//!   spot and directional lights in their units ([`Light`]), and refraction through transmitters (NFF's `T`
 //!   and index of refraction), which the peers ignore;
 //! - [`Film`] and [`render`]: a linear RGB `f32` image rendered in parallel over tiles (2x2
 //!   pixel blocks as ray packets), with [`RenderStats`] (rays and hits by kind), progress
