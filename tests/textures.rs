@@ -44,10 +44,7 @@ fn matte(color: Vec3, texture: Option<TextureRef>) -> Material {
 
 fn scene(material: Material, mesh: Mesh) -> Scene {
     Scene {
-        lights: vec![Light {
-            position: DVec3::new(0.0, 0.0, 50.0),
-            color: None,
-        }],
+        lights: vec![Light::whitted(DVec3::new(0.0, 0.0, 50.0), None)],
         materials: vec![material],
         meshes: vec![mesh],
         textures: vec![Texture {

@@ -7,7 +7,8 @@
 //!   bounds when the scene has no camera; [`orbit`] turns a view about its look-at point, for
 //!   frame sequences;
 //! - [`Whitted`]: the integrator (hard shadows, Lambert + Phong, mirror reflection), matching
-//!   the peer renderers' shading term for term, and refraction through transmitters (NFF's `T`
+//!   the peer renderers' shading term for term for NFF's lights, and glTF's photometric point,
+//!   spot and directional lights in their units ([`Light`]), and refraction through transmitters (NFF's `T`
 //!   and index of refraction), which the peers ignore;
 //! - [`Film`] and [`render`]: a linear RGB `f32` image rendered in parallel over tiles (2x2
 //!   pixel blocks as ray packets), with [`RenderStats`] (rays and hits by kind), progress
@@ -34,7 +35,7 @@
 //!
 //! let scene = Scene {
 //!     spheres: vec![SphereDesc { center: DVec3::ZERO, radius: 1.0, material: 0 }],
-//!     lights: vec![Light { position: DVec3::new(0.0, 0.0, 5.0), color: None }],
+//!     lights: vec![Light::whitted(DVec3::new(0.0, 0.0, 5.0), None)],
 //!     ..Scene::default()
 //! };
 //! let world = World::new(&scene).unwrap();
@@ -92,7 +93,7 @@ pub mod double;
 pub mod single;
 
 pub use single::{
-    count_work, count_work_window, render, render_rows, render_window, Camera, PointLight,
+    count_work, count_work_window, render, render_rows, render_window, Camera, Light, Shape,
     SurfacePoint, Whitted, World, FRAMING_FOV_Y_DEG,
 };
 

@@ -6,6 +6,7 @@
 use super::tests::{base64, glb, temp_dir};
 use super::*;
 use crate::{Filter, Wrap, IDENTITY_TRANSFORM};
+use glam::Vec3;
 use proptest::prelude::*;
 use serde_json::{json, Value};
 
