@@ -308,6 +308,7 @@ fn run(args: &Args) -> Result<(), Failure> {
     let control = Control {
         progress: Some(&progress),
         cancel: Some(interrupt::flag()),
+        on_tile: None,
     };
     let job = pipeline::Job {
         width,

@@ -1,5 +1,6 @@
 //! The [`Film`] and the render settings, the same in both precisions.
 
+use crate::aov::{AovSet, Aovs, TileDone};
 use crate::stats::RenderStats;
 use glam::Vec3;
 use std::sync::atomic::AtomicBool;
@@ -26,6 +27,9 @@ pub struct Settings {
     /// Primary rays per pixel (antialiasing), on the stratified pattern of
     /// [`sample_offsets`]; their radiance is averaged. 1: one ray through the pixel centre.
     pub spp: u32,
+    /// The AOV channels to render beside the colour (none by default, which costs nothing;
+    /// see [`crate::aov`]).
+    pub aovs: AovSet,
 }
 
 impl Default for Settings {
@@ -35,6 +39,7 @@ impl Default for Settings {
             ambient: 0.0,
             tile_size: DEFAULT_TILE_SIZE,
             spp: 1,
+            aovs: AovSet::EMPTY,
         }
     }
 }
@@ -157,7 +162,7 @@ pub fn sample_offsets(spp: u32) -> Vec<(f64, f64)> {
     }
 }
 
-/// Hooks into a running render: progress reports and cancellation.
+/// Hooks into a running render: progress reports, finished tiles and cancellation.
 #[derive(Clone, Copy, Default)]
 pub struct Control<'a> {
     /// Called after each finished tile with the number of tiles finished so far (from any
@@ -165,6 +170,10 @@ pub struct Control<'a> {
     pub progress: Option<&'a (dyn Fn(usize) + Sync)>,
     /// When set, tiles not yet started are skipped and [`render`](crate::render) returns [`Cancelled`].
     pub cancel: Option<&'a AtomicBool>,
+    /// Called after each finished tile (from any thread, in no particular order) with its
+    /// rectangle in image coordinates, its colours and its AOVs: for streaming tiles to a
+    /// viewer while the render runs.
+    pub on_tile: Option<&'a (dyn Fn(&TileDone<'_>) + Sync)>,
 }
 
 impl std::fmt::Debug for Control<'_> {
@@ -172,6 +181,7 @@ impl std::fmt::Debug for Control<'_> {
         f.debug_struct("Control")
             .field("progress", &self.progress.is_some())
             .field("cancel", &self.cancel)
+            .field("on_tile", &self.on_tile.is_some())
             .finish()
     }
 }
@@ -238,4 +248,7 @@ impl Film {
 pub struct Rendered {
     pub film: Film,
     pub stats: RenderStats,
+    /// The AOVs of [`Settings::aovs`] over the same pixels as the film (no buffer when none
+    /// was asked for).
+    pub aovs: Aovs,
 }

@@ -15,7 +15,10 @@
 //!   ray by ray and also counts the accelerator's traversal steps and intersection tests;
 //!   [`render_window`] and [`count_work_window`], the same of a [`Window`] of the image (a
 //!   crop, a tile of a frame split over machines: every pixel as the whole render has it);
-//!   [`render_rows`], the same pixels for a few rows of the image.
+//!   [`render_rows`], the same pixels for a few rows of the image;
+//! - [`aov`]: the per-pixel channels a render can write beside the colour (depth, normal,
+//!   albedo, primitive, and the work counts of each pixel's rays), asked for in
+//!   [`Settings::aovs`] and returned in [`Rendered::aovs`].
 //!
 //! The world, camera, integrator and renderer exist in single precision ([`single`],
 //! re-exported at the crate root) and in double precision ([`double`]), compiled from the
@@ -54,12 +57,14 @@
 //! assert!((out64.film.get(4, 4) - out.film.get(4, 4)).abs().max_element() < 1e-5);
 //! ```
 
+pub mod aov;
 mod errors;
 mod film;
 mod orbit;
 mod precision;
 mod stats;
 
+pub use aov::{Aov, AovError, AovSet, Aovs, PixelAov, TileDone};
 pub use errors::{CameraError, WorldError};
 pub use film::{
     sample_offsets, Cancelled, Control, Film, Rendered, Settings, Window, DEFAULT_MAX_DEPTH,
@@ -91,7 +96,7 @@ pub mod double;
 pub mod single;
 
 pub use single::{
-    count_work, count_work_window, render, render_rows, render_window, Camera, PointLight,
+    albedo, count_work, count_work_window, render, render_rows, render_window, Camera, PointLight,
     SurfacePoint, Whitted, World, FRAMING_FOV_Y_DEG,
 };
 

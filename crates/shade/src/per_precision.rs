@@ -12,6 +12,7 @@ use super::{acc, geo, Marker};
 mod camera;
 mod precision_impl;
 mod render;
+mod render_aov;
 mod whitted;
 mod whitted_packet;
 mod world;
@@ -19,5 +20,6 @@ mod world_packet;
 
 pub use camera::{Camera, FRAMING_FOV_Y_DEG};
 pub use render::{count_work, count_work_window, render, render_rows, render_window};
+pub use render_aov::albedo;
 pub use whitted::Whitted;
 pub use world::{PointLight, SurfacePoint, World};

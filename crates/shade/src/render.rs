@@ -4,6 +4,7 @@
 use super::acc::{Accel, NoCount, RayCounts, LANES};
 use super::geo::{Real, LANES_ARE_SIMD};
 use super::{Camera, Whitted, World};
+use crate::aov::{AovSet, Aovs, TileDone};
 use crate::stats::{RenderStats, Tally, WorkCounter};
 use crate::{sample_offsets, Cancelled, Control, Film, Rendered, Settings, Window, MAX_TILE_SIZE};
 use glam::Vec3;
@@ -141,7 +142,10 @@ fn render_with<C: WorkCounter + Send>(
         .into_iter()
         .map(|(dx, dy)| (dx as Real, dy as Real))
         .collect();
-    let film = Mutex::new(Film::new(window.width(), window.height()));
+    let film = Mutex::new((
+        Film::new(window.width(), window.height()),
+        Aovs::new(settings.aovs, window.width(), window.height()),
+    ));
     let done = AtomicUsize::new(0);
 
     let stats = (0..tile_count)
@@ -191,15 +195,32 @@ fn render_with<C: WorkCounter + Send>(
                     }
                 }
             }
+            let rect = Window { x0, x1, y0, y1 };
+            let aovs = if settings.aovs.is_empty() {
+                Aovs::new(AovSet::EMPTY, rect.width(), rect.height())
+            } else {
+                tracer.tile_aovs(camera, &rect, &samples, settings.aovs)
+            };
             {
                 // A poisoned lock only means another tile panicked; the pixels are still valid.
-                let mut f = film.lock().unwrap_or_else(|e| e.into_inner());
+                let mut guard = film.lock().unwrap_or_else(|e| e.into_inner());
+                let (f, window_aovs) = &mut *guard;
+                if !settings.aovs.is_empty() {
+                    window_aovs.paste(&aovs, x0 - window.x0, y0 - window.y0);
+                }
                 let w = f.width as usize;
                 for y in y0..y1 {
                     let row = (y - y0) as usize * tw;
                     let dst = (y - window.y0) as usize * w + (x0 - window.x0) as usize;
                     f.pixels[dst..dst + tw].copy_from_slice(&buf[row..row + tw]);
                 }
+            }
+            if let Some(observe) = control.on_tile {
+                observe(&TileDone {
+                    rect,
+                    rgb: &buf[..tw * rect.height() as usize],
+                    aovs: &aovs,
+                });
             }
             let n = done.fetch_add(1, Ordering::Relaxed) + 1;
             if let Some(p) = control.progress {
@@ -212,8 +233,6 @@ fn render_with<C: WorkCounter + Send>(
             Ok(a)
         })?;
 
-    Ok(Rendered {
-        film: film.into_inner().unwrap_or_else(|e| e.into_inner()),
-        stats,
-    })
+    let (film, aovs) = film.into_inner().unwrap_or_else(|e| e.into_inner());
+    Ok(Rendered { film, stats, aovs })
 }

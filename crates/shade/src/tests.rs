@@ -418,6 +418,7 @@ fn render_matches_per_pixel_tracing_and_counts_every_tile() {
         Control {
             progress: Some(&progress),
             cancel: None,
+            on_tile: None,
         },
     )
     .unwrap();
@@ -552,6 +553,7 @@ fn cancellation_skips_the_remaining_tiles() {
         Control {
             progress: None,
             cancel: Some(&cancel),
+            on_tile: None,
         },
     );
     assert_eq!(r.unwrap_err(), Cancelled);
@@ -571,6 +573,7 @@ fn cancellation_skips_the_remaining_tiles() {
         Control {
             progress: Some(&progress),
             cancel: Some(&cancel),
+            on_tile: None,
         },
     );
     assert!(r.is_err());

@@ -99,6 +99,7 @@ fn windows_match_the_whole_render<P: Precision>() {
                 let control = Control {
                     progress: Some(&progress),
                     cancel: None,
+                    on_tile: None,
                 };
                 let part: Rendered = in_pool(threads, || {
                     P::render_window(&world, &accel, &camera, w, &settings, control).unwrap()
