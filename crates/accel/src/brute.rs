@@ -2,7 +2,7 @@
 //! tested against, and the accelerator of scenes too small for a tree.
 
 use super::geo::{Hit, Ray, RayPacket, Real};
-use super::{Counter, LaneMask, NoCount, PrimitiveSet, Query, LANES};
+use super::{Counter, LaneCounter, LaneMask, OneLane, PrimitiveSet, Query, LANES};
 
 /// No acceleration: every query tests every primitive, in index order.
 ///
@@ -62,32 +62,44 @@ impl Query for BruteForce {
         })
     }
 
-    fn nearest_packet<S: PrimitiveSet + ?Sized>(
+    fn nearest_packet_counted<S: PrimitiveSet + ?Sized, C: LaneCounter>(
         &self,
         prims: &S,
         packet: &RayPacket,
         t_max: &[Real; LANES],
         active: LaneMask,
+        c: &mut C,
     ) -> [Option<Hit>; LANES] {
         std::array::from_fn(|l| {
             (active >> l & 1 != 0)
-                .then(|| self.nearest_counted(prims, &packet.ray(l), t_max[l], &mut NoCount))
+                .then(|| {
+                    let mut one = OneLane {
+                        lanes: &mut *c,
+                        lane: l,
+                    };
+                    self.nearest_counted(prims, &packet.ray(l), t_max[l], &mut one)
+                })
                 .flatten()
         })
     }
 
-    fn occluder_packet<S: PrimitiveSet + ?Sized>(
+    fn occluder_packet_counted<S: PrimitiveSet + ?Sized, C: LaneCounter>(
         &self,
         prims: &S,
         packet: &RayPacket,
         t_max: &[Real; LANES],
         active: LaneMask,
         skip: &[u32; LANES],
+        c: &mut C,
     ) -> [Option<u32>; LANES] {
         std::array::from_fn(|l| {
             (active >> l & 1 != 0)
                 .then(|| {
-                    self.occluder_counted(prims, &packet.ray(l), t_max[l], skip[l], &mut NoCount)
+                    let mut one = OneLane {
+                        lanes: &mut *c,
+                        lane: l,
+                    };
+                    self.occluder_counted(prims, &packet.ray(l), t_max[l], skip[l], &mut one)
                 })
                 .flatten()
         })

@@ -18,7 +18,7 @@ mod counter;
 mod params;
 mod stats;
 
-pub use counter::{Counter, NoCount, RayCounts};
+pub use counter::{Counter, LaneCounter, LaneCounts, NoCount, OneLane, RayCounts};
 
 /// The `skip` of an any-hit query that skips no primitive.
 pub const SKIP_NONE: u32 = u32::MAX;

@@ -27,7 +27,7 @@
 use super::geo::{Hit, Lanes, RayPacket, Real};
 use super::traverse::{REL_TOL, STACK_SIZE};
 use super::tree::Tree;
-use super::PrimitiveSet;
+use super::{LaneCounter, PrimitiveSet};
 use std::cell::RefCell;
 
 /// Rays per packet.
@@ -110,13 +110,15 @@ impl PacketFrame {
 
 /// What a leaf does with the packet's lanes.
 trait PacketVisitor {
-    /// Visits the leaf's primitives for the lanes of `mask`; returns the lanes that are done.
-    fn visit<S: PrimitiveSet + ?Sized>(
+    /// Visits the leaf's primitives for the lanes of `mask`, counting each lane's tests in
+    /// `c`; returns the lanes that are done.
+    fn visit<S: PrimitiveSet + ?Sized, C: LaneCounter>(
         &mut self,
         prims: &S,
         packet: &RayPacket,
         indices: &[u32],
         mask: LaneMask,
+        c: &mut C,
     ) -> LaneMask;
 
     /// The lanes of `mask` for which a cell entered at `t_entry` may still matter.
@@ -154,14 +156,16 @@ impl Nearest {
 
 impl PacketVisitor for Nearest {
     #[inline(always)]
-    fn visit<S: PrimitiveSet + ?Sized>(
+    fn visit<S: PrimitiveSet + ?Sized, C: LaneCounter>(
         &mut self,
         prims: &S,
         packet: &RayPacket,
         indices: &[u32],
         mask: LaneMask,
+        c: &mut C,
     ) -> LaneMask {
         for &i in indices {
+            c.intersection_tests(mask);
             let h = prims.intersect_packet(i, packet, self.t_limit, mask);
             if h.mask == 0 {
                 continue;
@@ -212,12 +216,13 @@ struct AnyHit {
 
 impl PacketVisitor for AnyHit {
     #[inline(always)]
-    fn visit<S: PrimitiveSet + ?Sized>(
+    fn visit<S: PrimitiveSet + ?Sized, C: LaneCounter>(
         &mut self,
         prims: &S,
         packet: &RayPacket,
         indices: &[u32],
         mask: LaneMask,
+        c: &mut C,
     ) -> LaneMask {
         let mut open = mask;
         for &i in indices {
@@ -230,6 +235,7 @@ impl PacketVisitor for AnyHit {
             if lanes == 0 {
                 continue;
             }
+            c.intersection_tests(lanes);
             let h = prims.intersect_packet(i, packet, self.t_max, lanes);
             if h.mask != 0 {
                 for (l, hit) in self.hit.iter_mut().enumerate() {
@@ -342,13 +348,14 @@ thread_local! {
 
 /// The walk over distances ([`SpanFrame`]) for the lanes of `active`, calling `visitor` on
 /// the leaves.
-fn span_walk<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
+fn span_walk<S: PrimitiveSet + ?Sized, V: PacketVisitor, C: LaneCounter>(
     tree: &Tree,
     prims: &S,
     packet: &RayPacket,
     t_max: &[Real; LANES],
     active: LaneMask,
     visitor: &mut V,
+    c: &mut C,
 ) {
     let pf = PacketFrame::new(tree, packet);
     let (mask, entry, exit) = pf.root_span(tree, t_max, active);
@@ -370,22 +377,24 @@ fn span_walk<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
         exit,
     };
     SPAN_STACK.with(|cell| match cell.try_borrow_mut() {
-        Ok(mut stack) => span_walk_from(tree, prims, packet, &sf, start, visitor, &mut stack),
+        Ok(mut stack) => span_walk_from(tree, prims, packet, &sf, start, visitor, c, &mut stack),
         Err(_) => {
             let mut stack = [EMPTY_SPAN; STACK_SIZE];
-            span_walk_from(tree, prims, packet, &sf, start, visitor, &mut stack)
+            span_walk_from(tree, prims, packet, &sf, start, visitor, c, &mut stack)
         }
     });
 }
 
 #[inline(always)]
-fn span_walk_from<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
+#[allow(clippy::too_many_arguments)]
+fn span_walk_from<S: PrimitiveSet + ?Sized, V: PacketVisitor, C: LaneCounter>(
     tree: &Tree,
     prims: &S,
     packet: &RayPacket,
     sf: &SpanFrame,
     start: SpanEntry,
     visitor: &mut V,
+    c: &mut C,
     stack: &mut [SpanEntry; STACK_SIZE],
 ) {
     let nodes = &tree.nodes[..];
@@ -399,6 +408,7 @@ fn span_walk_from<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
     let mut top = 0usize;
     loop {
         let node = nodes[node_index as usize];
+        c.traversal_steps(mask);
         if !node.is_leaf() {
             let (k, split) = (node.axis(), Lanes::splat(node.split()));
             let (near_end, far_start) = sf.bounds(k, split);
@@ -463,7 +473,7 @@ fn span_walk_from<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
         } else {
             let indices = &tree.prim_indices[node.leaf_range()];
             if !indices.is_empty() {
-                done |= visitor.visit(prims, packet, indices, mask);
+                done |= visitor.visit(prims, packet, indices, mask, c);
             }
         }
         loop {
@@ -485,12 +495,13 @@ fn span_walk_from<S: PrimitiveSet + ?Sized, V: PacketVisitor>(
 /// ([`Query::nearest_packet`]); `active` must be a subset of the packet's own lanes.
 ///
 /// [`Query::nearest_packet`]: super::Query::nearest_packet
-pub(super) fn nearest_packet<S: PrimitiveSet + ?Sized>(
+pub(super) fn nearest_packet<S: PrimitiveSet + ?Sized, C: LaneCounter>(
     tree: &Tree,
     prims: &S,
     packet: &RayPacket,
     t_max: &[Real; LANES],
     active: LaneMask,
+    c: &mut C,
 ) -> [Option<Hit>; LANES] {
     debug_assert_eq!(active & !packet.active & ALL_LANES, 0);
     let zero = Lanes::splat(0.0);
@@ -501,7 +512,7 @@ pub(super) fn nearest_packet<S: PrimitiveSet + ?Sized>(
         u: zero,
         v: zero,
     };
-    span_walk(tree, prims, packet, t_max, active, &mut v);
+    span_walk(tree, prims, packet, t_max, active, &mut v, c);
     v.hits()
 }
 
@@ -511,13 +522,14 @@ pub(super) fn nearest_packet<S: PrimitiveSet + ?Sized>(
 /// is named may differ.
 ///
 /// [`Query::occluder_packet`]: super::Query::occluder_packet
-pub(super) fn occluder_packet<S: PrimitiveSet + ?Sized>(
+pub(super) fn occluder_packet<S: PrimitiveSet + ?Sized, C: LaneCounter>(
     tree: &Tree,
     prims: &S,
     packet: &RayPacket,
     t_max: &[Real; LANES],
     active: LaneMask,
     skip: &[u32; LANES],
+    c: &mut C,
 ) -> [Option<u32>; LANES] {
     debug_assert_eq!(active & !packet.active & ALL_LANES, 0);
     let skipped = || skip.iter().filter(|&&s| s != crate::SKIP_NONE);
@@ -527,6 +539,6 @@ pub(super) fn occluder_packet<S: PrimitiveSet + ?Sized>(
         skip_bits: skipped().fold(0, |bits, &s| bits | 1 << (s % 64)),
         hit: [None; LANES],
     };
-    span_walk(tree, prims, packet, t_max, active, &mut v);
+    span_walk(tree, prims, packet, t_max, active, &mut v, c);
     v.hit
 }

@@ -20,7 +20,7 @@ mod tree;
 mod validate;
 
 pub use crate::{AccelKind, AccelParams, BspParams, KdBuild, KdParams, TreeStats};
-pub use crate::{Counter, NoCount, RayCounts};
+pub use crate::{Counter, LaneCounter, LaneCounts, NoCount, OneLane, RayCounts};
 pub use brute::BruteForce;
 pub use bsp::BspTree;
 pub use geo::{Aabb, Hit, Ray, Real};

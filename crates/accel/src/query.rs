@@ -7,7 +7,7 @@
 
 use super::geo::{Hit, Ray, RayPacket, Real};
 use super::{packet, traverse};
-use super::{Counter, LaneMask, NoCount, PrimitiveSet, Tree, LANES};
+use super::{Counter, LaneCounter, LaneMask, NoCount, PrimitiveSet, Tree, LANES};
 
 /// Ray queries against the primitives an accelerator was built over.
 ///
@@ -42,18 +42,45 @@ pub trait Query {
 
     /// [`Query::nearest_counted`] for the lanes of `active` of `packet`, lane `l` up to
     /// `t_max[l]` (other lanes get `None`); each lane's answer is the single ray's. `active`
-    /// must be a subset of the packet's own lanes. A packet's work is not counted.
+    /// must be a subset of the packet's own lanes. Counts each lane's work in `c` (see
+    /// [`crate::LaneCounter`] for what a lane's step and test are).
+    fn nearest_packet_counted<S: PrimitiveSet + ?Sized, C: LaneCounter>(
+        &self,
+        prims: &S,
+        packet: &RayPacket,
+        t_max: &[Real; LANES],
+        active: LaneMask,
+        c: &mut C,
+    ) -> [Option<Hit>; LANES];
+
+    /// [`Query::occluder_counted`] for the lanes of `active` of `packet` (other lanes get
+    /// `None`), lane `l` up to `t_max[l]` and skipping `skip[l]`; whether a lane is occluded
+    /// is the single ray's answer. `active` must be a subset of the packet's own lanes.
+    /// Counts each lane's work in `c`.
+    fn occluder_packet_counted<S: PrimitiveSet + ?Sized, C: LaneCounter>(
+        &self,
+        prims: &S,
+        packet: &RayPacket,
+        t_max: &[Real; LANES],
+        active: LaneMask,
+        skip: &[u32; LANES],
+        c: &mut C,
+    ) -> [Option<u32>; LANES];
+
+    /// [`Query::nearest_packet_counted`] without counting.
+    #[inline]
     fn nearest_packet<S: PrimitiveSet + ?Sized>(
         &self,
         prims: &S,
         packet: &RayPacket,
         t_max: &[Real; LANES],
         active: LaneMask,
-    ) -> [Option<Hit>; LANES];
+    ) -> [Option<Hit>; LANES] {
+        self.nearest_packet_counted(prims, packet, t_max, active, &mut NoCount)
+    }
 
-    /// [`Query::occluder_counted`] for the lanes of `active` of `packet` (other lanes get
-    /// `None`), lane `l` up to `t_max[l]` and skipping `skip[l]`; whether a lane is occluded
-    /// is the single ray's answer. `active` must be a subset of the packet's own lanes.
+    /// [`Query::occluder_packet_counted`] without counting.
+    #[inline]
     fn occluder_packet<S: PrimitiveSet + ?Sized>(
         &self,
         prims: &S,
@@ -61,7 +88,9 @@ pub trait Query {
         t_max: &[Real; LANES],
         active: LaneMask,
         skip: &[u32; LANES],
-    ) -> [Option<u32>; LANES];
+    ) -> [Option<u32>; LANES] {
+        self.occluder_packet_counted(prims, packet, t_max, active, skip, &mut NoCount)
+    }
 
     /// [`Query::nearest_counted`] without counting.
     #[inline]
@@ -99,24 +128,26 @@ impl Query for Tree {
         traverse::occluder(self, prims, ray, t_max, skip, c)
     }
 
-    fn nearest_packet<S: PrimitiveSet + ?Sized>(
+    fn nearest_packet_counted<S: PrimitiveSet + ?Sized, C: LaneCounter>(
         &self,
         prims: &S,
         packet: &RayPacket,
         t_max: &[Real; LANES],
         active: LaneMask,
+        c: &mut C,
     ) -> [Option<Hit>; LANES] {
-        packet::nearest_packet(self, prims, packet, t_max, active)
+        packet::nearest_packet(self, prims, packet, t_max, active, c)
     }
 
-    fn occluder_packet<S: PrimitiveSet + ?Sized>(
+    fn occluder_packet_counted<S: PrimitiveSet + ?Sized, C: LaneCounter>(
         &self,
         prims: &S,
         packet: &RayPacket,
         t_max: &[Real; LANES],
         active: LaneMask,
         skip: &[u32; LANES],
+        c: &mut C,
     ) -> [Option<u32>; LANES] {
-        packet::occluder_packet(self, prims, packet, t_max, active, skip)
+        packet::occluder_packet(self, prims, packet, t_max, active, skip, c)
     }
 }

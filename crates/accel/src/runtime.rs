@@ -3,7 +3,9 @@
 //! to the one it holds.
 
 use super::geo::{Hit, Ray, RayPacket, Real};
-use super::{BruteForce, BspTree, Counter, KdTree, LaneMask, PrimitiveSet, Query, Tree, LANES};
+use super::{
+    BruteForce, BspTree, Counter, KdTree, LaneCounter, LaneMask, PrimitiveSet, Query, Tree, LANES,
+};
 use crate::{AccelKind, AccelParams, TreeStats};
 
 /// An accelerator chosen at run time.
@@ -97,33 +99,43 @@ impl Query for Accel {
     }
 
     #[inline]
-    fn nearest_packet<S: PrimitiveSet + ?Sized>(
+    fn nearest_packet_counted<S: PrimitiveSet + ?Sized, C: LaneCounter>(
         &self,
         prims: &S,
         packet: &RayPacket,
         t_max: &[Real; LANES],
         active: LaneMask,
+        c: &mut C,
     ) -> [Option<Hit>; LANES] {
         match self {
-            Accel::None(b) => b.nearest_packet(prims, packet, t_max, active),
-            Accel::Bsp(t) => t.tree().nearest_packet(prims, packet, t_max, active),
-            Accel::Kd(t) => t.tree().nearest_packet(prims, packet, t_max, active),
+            Accel::None(b) => b.nearest_packet_counted(prims, packet, t_max, active, c),
+            Accel::Bsp(t) => t
+                .tree()
+                .nearest_packet_counted(prims, packet, t_max, active, c),
+            Accel::Kd(t) => t
+                .tree()
+                .nearest_packet_counted(prims, packet, t_max, active, c),
         }
     }
 
     #[inline]
-    fn occluder_packet<S: PrimitiveSet + ?Sized>(
+    fn occluder_packet_counted<S: PrimitiveSet + ?Sized, C: LaneCounter>(
         &self,
         prims: &S,
         packet: &RayPacket,
         t_max: &[Real; LANES],
         active: LaneMask,
         skip: &[u32; LANES],
+        c: &mut C,
     ) -> [Option<u32>; LANES] {
         match self {
-            Accel::None(b) => b.occluder_packet(prims, packet, t_max, active, skip),
-            Accel::Bsp(t) => t.tree().occluder_packet(prims, packet, t_max, active, skip),
-            Accel::Kd(t) => t.tree().occluder_packet(prims, packet, t_max, active, skip),
+            Accel::None(b) => b.occluder_packet_counted(prims, packet, t_max, active, skip, c),
+            Accel::Bsp(t) => t
+                .tree()
+                .occluder_packet_counted(prims, packet, t_max, active, skip, c),
+            Accel::Kd(t) => t
+                .tree()
+                .occluder_packet_counted(prims, packet, t_max, active, skip, c),
         }
     }
 }

@@ -4,7 +4,7 @@
 use super::acc::{Accel, NoCount, RayCounts, LANES};
 use super::geo::{Real, LANES_ARE_SIMD};
 use super::{Camera, Whitted, World};
-use crate::aov::{AovSet, Aovs, TileDone};
+use crate::aov::{Aovs, TileDone};
 use crate::stats::{RenderStats, Tally, WorkCounter};
 use crate::{sample_offsets, Cancelled, Control, Film, Rendered, Settings, Window, MAX_TILE_SIZE};
 use glam::Vec3;
@@ -19,8 +19,10 @@ use std::sync::Mutex;
 /// per ray. 2x2 blocks of pixels are traced as ray packets ([`Whitted::pixels_2x2`]) where the
 /// packet lanes are SIMD registers (x86-64), ray by ray on targets without SSE; both make the
 /// same image and the same ray and hit counts. Per-tile [`RenderStats`] are summed at the end;
-/// their [`RenderStats::work`] is zero (see [`count_work`]). `accel` must have been built over
-/// `world`.
+/// their [`RenderStats::work`] is zero (see [`count_work`]), unless [`Settings::aovs`] asks for
+/// per-pixel counts: then the tiles are traced with the same packets counted lane by lane, and
+/// the work is the sum of the pixels' counts (the render path's, not the paper's N_TS and N_IT;
+/// see `render_aov.rs`). `accel` must have been built over `world`.
 pub fn render(
     world: &World,
     accel: &Accel,
@@ -162,9 +164,18 @@ fn render_with<C: WorkCounter + Send>(
             let x1 = (gx + tile).min(window.x1);
             let y1 = (gy + tile).min(window.y1);
             let tw = (x1 - x0) as usize;
+            let rect = Window { x0, x1, y0, y1 };
             let mut buf = [Vec3::ZERO; (MAX_TILE_SIZE * MAX_TILE_SIZE) as usize];
+            let mut aovs = Aovs::new(settings.aovs, rect.width(), rect.height());
             let mut tally = Tally::<C>::default();
-            if !C::COUNTS && LANES_ARE_SIMD {
+            let mut counted = None;
+            if !C::COUNTS && settings.aovs.has_counts() {
+                // Per-pixel counts: the same packets, counted lane by lane.
+                let grid = (gx, gy);
+                counted = Some(
+                    tracer.trace_tile_counted(camera, grid, &rect, &samples, &mut buf, &mut aovs),
+                );
+            } else if !C::COUNTS && LANES_ARE_SIMD {
                 // Not counting work: 2x2 blocks of pixels as ray packets (same colours), the
                 // blocks of the whole image's tile (from its corner), their lanes outside the
                 // window inactive. Where the lanes are arrays (targets without SSE) packets
@@ -195,12 +206,9 @@ fn render_with<C: WorkCounter + Send>(
                     }
                 }
             }
-            let rect = Window { x0, x1, y0, y1 };
-            let aovs = if settings.aovs.is_empty() {
-                Aovs::new(AovSet::EMPTY, rect.width(), rect.height())
-            } else {
-                tracer.tile_aovs(camera, &rect, &samples, settings.aovs)
-            };
+            if settings.aovs.has_surface() {
+                tracer.surface_aovs(camera, &rect, samples[0], &mut aovs);
+            }
             {
                 // A poisoned lock only means another tile panicked; the pixels are still valid.
                 let mut guard = film.lock().unwrap_or_else(|e| e.into_inner());
@@ -226,7 +234,7 @@ fn render_with<C: WorkCounter + Send>(
             if let Some(p) = control.progress {
                 p(n);
             }
-            Ok(tally.stats())
+            Ok(counted.unwrap_or_else(|| tally.stats()))
         })
         .try_reduce(RenderStats::default, |mut a, b| {
             a += b;

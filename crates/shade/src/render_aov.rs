@@ -1,12 +1,27 @@
 //! The AOVs of a tile ([`crate::aov`]): the surface at each pixel's first primary hit, and the
-//! work each pixel's rays cost.
+//! work each pixel's rays cost on the path that renders the image.
+//!
+//! # What a pixel's counts are
+//! `rays`: every ray cast for the pixel (primary, shadow, reflection, refraction), as
+//! [`RenderStats::rays`] counts them. `steps` and `tests`: the accelerator's traversal steps
+//! and ray-primitive intersection tests of those rays, where the render traces them. Primary
+//! rays and their shadow rays go through the accelerator as 2x2 packets, whose lanes count as
+//! [`accel::LaneCounter`] defines (a lane counts a node each time the packet visits it with
+//! the lane active, a test for each primitive tested with the lane active); mirror and
+//! transmitted rays and their shadow rays are traced one by one and count as Havran's N_TS and
+//! N_IT do. A shadow ray's test of the last occluder (the cache that spares the traversal) is
+//! one test. The cache starts empty in each tile, so a pixel's counts depend on its tile and
+//! its 2x2 block only, not on the thread or on what was traced before; they are sums over the
+//! pixel's samples.
 
-use super::acc::{Query, RayCounts};
-use super::geo::Real;
+use super::acc::{LaneCounts, Query, RayCounts, LANES};
+use super::geo::{Real, LANES_ARE_SIMD};
+use super::whitted::{NO_OCCLUDER, OCCLUDERS};
 use super::{Camera, SurfacePoint, Whitted};
-use crate::aov::{AovSet, Aovs, PixelAov};
-use crate::stats::Tally;
+use crate::aov::Aovs;
+use crate::stats::{LaneWork, RenderStats, Tally};
 use crate::{Color, Window};
+use glam::Vec3 as Rgb;
 use scene::Material;
 
 /// The diffuse reflectance at a surface point: `Kd` times the material's colour, the factor
@@ -16,57 +31,123 @@ pub fn albedo(material: &Material, _surface: &SurfacePoint) -> Color {
     material.color * material.kd
 }
 
-impl Whitted<'_> {
-    /// The surface AOVs of the primary ray through offset `(dx, dy)` of pixel `(x, y)`: its
-    /// nearest hit (the render's, which is the single ray's lane for lane), the distance to
-    /// it, the shading normal facing the ray, the albedo and the primitive.
-    fn surface_aov(
-        &self,
-        camera: &Camera,
-        x: u32,
-        y: u32,
-        (dx, dy): (Real, Real),
-        p: &mut PixelAov,
-    ) {
-        let ray = camera.ray_at(x, y, dx, dy);
-        let Some(hit) = self.accel.nearest(self.world, &ray, Real::INFINITY) else {
-            return;
-        };
-        let s = self.world.surface(&ray, &hit);
-        let n = s.shading_normal;
-        p.depth = hit.t as f32;
-        p.normal = [n.x as f32, n.y as f32, n.z as f32];
-        p.albedo = albedo(&self.world.materials()[s.material], &s);
-        p.primitive = hit.prim;
-    }
+/// A per-pixel count as stored: saturated at `u32::MAX`.
+fn saturated(v: u64) -> u32 {
+    v.min(u64::from(u32::MAX)) as u32
+}
 
-    /// The AOVs of `set` for the pixels of `rect` (image coordinates), row-major at its width.
-    pub(super) fn tile_aovs(
+impl Whitted<'_> {
+    /// Fills the surface AOVs (depth, normal, albedo, primitive) of `aovs`, the buffers of the
+    /// pixels of `rect` (image coordinates), from the primary ray through `offset` of each
+    /// pixel (the first sample's): its nearest hit (the render's: a packet lane's answer is
+    /// the single ray's), the distance to it, the shading normal facing the ray, the albedo
+    /// and the primitive.
+    pub(super) fn surface_aovs(
         &self,
         camera: &Camera,
         rect: &Window,
-        samples: &[(Real, Real)],
-        set: AovSet,
-    ) -> Aovs {
-        let mut out = Aovs::new(set, rect.width(), rect.height());
+        (dx, dy): (Real, Real),
+        aovs: &mut Aovs,
+    ) {
         let tw = rect.width() as usize;
         for y in rect.y0..rect.y1 {
             for x in rect.x0..rect.x1 {
-                let mut p = PixelAov::default();
-                if set.has_surface() {
-                    self.surface_aov(camera, x, y, samples[0], &mut p);
+                let i = (y - rect.y0) as usize * tw + (x - rect.x0) as usize;
+                let mut p = aovs.get(x - rect.x0, y - rect.y0);
+                let ray = camera.ray_at(x, y, dx, dy);
+                if let Some(hit) = self.accel.nearest(self.world, &ray, Real::INFINITY) {
+                    let s = self.world.surface(&ray, &hit);
+                    let n = s.shading_normal;
+                    p.depth = hit.t as f32;
+                    p.normal = [n.x as f32, n.y as f32, n.z as f32];
+                    p.albedo = albedo(&self.world.materials()[s.material], &s);
+                    p.primitive = hit.prim;
                 }
-                if set.has_counts() {
-                    let mut tally = Tally::<RayCounts>::default();
-                    self.pixel(camera, x, y, samples, &mut tally);
-                    let sat = |v: u64| v.min(u64::from(u32::MAX)) as u32;
-                    p.steps = sat(tally.counter.traversal_steps);
-                    p.tests = sat(tally.counter.intersection_tests);
-                    p.rays = sat(tally.rays.total());
-                }
-                out.put((y - rect.y0) as usize * tw + (x - rect.x0) as usize, &p);
+                aovs.put(i, &p);
             }
         }
-        out
+    }
+
+    /// Renders the pixels of `rect` (a tile of the image's grid whose corner is `grid`, clipped
+    /// to the window) into `buf` (row-major at the rect's width) exactly as the plain render
+    /// does, the same 2x2 packets from the grid tile's corner, and stores each pixel's steps,
+    /// tests and rays in `aovs` (see the module's definitions). Returns the tile's statistics,
+    /// whose [`RenderStats::work`] is the sum of its pixels' counts.
+    pub(super) fn trace_tile_counted(
+        &self,
+        camera: &Camera,
+        (gx, gy): (u32, u32),
+        rect: &Window,
+        samples: &[(Real, Real)],
+        buf: &mut [Rgb],
+        aovs: &mut Aovs,
+    ) -> RenderStats {
+        let Window { x0, x1, y0, y1 } = *rect;
+        let tw = rect.width() as usize;
+        OCCLUDERS.with(|cell| {
+            if let Ok(mut occ) = cell.try_borrow_mut() {
+                occ.prepare(self.world, self.max_depth);
+                occ.prims.fill(NO_OCCLUDER);
+            }
+        });
+        let mut tally = Tally::<RayCounts>::default();
+        let mut store = |px: u32, py: u32, (steps, tests, rays): (u64, u64, u64)| {
+            let i = (py - y0) as usize * tw + (px - x0) as usize;
+            let mut p = aovs.get(px - x0, py - y0);
+            p.steps = saturated(steps);
+            p.tests = saturated(tests);
+            p.rays = saturated(rays);
+            aovs.put(i, &p);
+        };
+        if LANES_ARE_SIMD {
+            let (bx0, by0) = (gx + (x0 - gx) / 2 * 2, gy + (y0 - gy) / 2 * 2);
+            let mut packet_work = RayCounts::default();
+            for y in (by0..y1).step_by(2) {
+                for x in (bx0..x1).step_by(2) {
+                    let inside = |l: u32| {
+                        let (px, py) = (x + l % 2, y + l / 2);
+                        (x0..x1).contains(&px) && (y0..y1).contains(&py)
+                    };
+                    let active = (0..LANES as u32)
+                        .filter(|&l| inside(l))
+                        .fold(0, |m, l| m | 1 << l);
+                    let mut work = LaneWork::<LaneCounts>::default();
+                    let c = self.pixels_2x2_counted(
+                        camera,
+                        (x, y),
+                        active,
+                        samples,
+                        &mut tally,
+                        &mut work,
+                    );
+                    packet_work += work.packets.total();
+                    for l in (0..LANES as u32).filter(|&l| inside(l)) {
+                        let (px, py) = (x + l % 2, y + l / 2);
+                        buf[(py - y0) as usize * tw + (px - x0) as usize] = c[l as usize];
+                        store(px, py, work.lane(l as usize));
+                    }
+                }
+            }
+            tally.counter += packet_work;
+        } else {
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    let (c0, r0) = (tally.counter, tally.rays.total());
+                    buf[(y - y0) as usize * tw + (x - x0) as usize] =
+                        self.pixel(camera, x, y, samples, &mut tally);
+                    let c = tally.counter;
+                    store(
+                        x,
+                        y,
+                        (
+                            c.traversal_steps - c0.traversal_steps,
+                            c.intersection_tests - c0.intersection_tests,
+                            tally.rays.total() - r0,
+                        ),
+                    );
+                }
+            }
+        }
+        tally.stats()
     }
 }

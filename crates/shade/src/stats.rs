@@ -1,6 +1,6 @@
 //! What a render counts: rays and hits by kind, and the accelerator's work.
 
-use accel::{Counter, NoCount, RayCounts};
+use accel::{Counter, LaneCounter, LaneCounts, NoCount, RayCounts, LANES};
 use std::ops::AddAssign;
 
 /// One number per kind of ray.
@@ -52,12 +52,15 @@ impl AddAssign for RenderStats {
 }
 
 /// An accelerator counter whose totals can be read back: [`RayCounts`], or [`NoCount`] (zeros),
-/// so that the uncounted render path is compiled without any counting.
+/// so that the uncounted render path is compiled without any counting; `Lanes` is its
+/// counterpart for packet queries, per lane.
 pub trait WorkCounter: Counter + Default {
+    type Lanes: LaneCounter + Default;
     fn counts(&self) -> RayCounts;
 }
 
 impl WorkCounter for NoCount {
+    type Lanes = NoCount;
     #[inline]
     fn counts(&self) -> RayCounts {
         RayCounts::default()
@@ -65,9 +68,34 @@ impl WorkCounter for NoCount {
 }
 
 impl WorkCounter for RayCounts {
+    type Lanes = LaneCounts;
     #[inline]
     fn counts(&self) -> RayCounts {
         *self
+    }
+}
+
+/// The work of a packet's lanes, each lane one pixel's: what its packet queries cost
+/// (`packets`, a [`LaneCounter`]), what its rays traced one by one cost (`single`: mirror and
+/// transmitted rays and the shadow rays from their hits; also in the [`Tally`]'s counter), and
+/// the rays cast for it of every kind. Filled only when the counter counts
+/// ([`Counter::COUNTS`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LaneWork<L> {
+    pub packets: L,
+    pub single: [RayCounts; LANES],
+    pub rays: [u64; LANES],
+}
+
+impl LaneWork<LaneCounts> {
+    /// Lane `l`'s traversal steps, intersection tests and rays.
+    pub fn lane(&self, l: usize) -> (u64, u64, u64) {
+        let (p, s) = (self.packets.lane(l), self.single[l]);
+        (
+            p.traversal_steps + s.traversal_steps,
+            p.intersection_tests + s.intersection_tests,
+            self.rays[l],
+        )
     }
 }
 

@@ -187,20 +187,20 @@ impl<'a> Whitted<'a> {
             let occluded = match occluders.as_deref_mut() {
                 Some(cache) => {
                     let slot = &mut cache[self.slot(depth, li)];
-                    (*slot != NO_OCCLUDER
-                        && *slot != skip
-                        && w.intersect(*slot, &ls.ray, ls.t_max).is_some())
-                        || {
-                            let found = self.accel.occluder_counted(
-                                w,
-                                &ls.ray,
-                                ls.t_max,
-                                skip,
-                                &mut tally.counter,
-                            );
-                            *slot = found.unwrap_or(NO_OCCLUDER);
-                            found.is_some()
-                        }
+                    (*slot != NO_OCCLUDER && *slot != skip && {
+                        tally.counter.intersection_test();
+                        w.intersect(*slot, &ls.ray, ls.t_max).is_some()
+                    }) || {
+                        let found = self.accel.occluder_counted(
+                            w,
+                            &ls.ray,
+                            ls.t_max,
+                            skip,
+                            &mut tally.counter,
+                        );
+                        *slot = found.unwrap_or(NO_OCCLUDER);
+                        found.is_some()
+                    }
                 }
                 None => self
                     .accel

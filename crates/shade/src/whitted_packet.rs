@@ -2,7 +2,7 @@
 //! four-lane ray packets whose every lane gets [`Whitted::trace`]'s colour and tallies, bit for
 //! bit (see `whitted.rs` for the scalar integrator, whose shading this reuses).
 
-use super::acc::{Counter, LaneMask, PrimitiveSet, Query, LANES};
+use super::acc::{LaneCounter, LaneMask, PrimitiveSet, Query, LANES};
 use super::geo::{
     lane_vec3s, offset_ray_origin_lanes, vec3_lanes, Hit, Lanes, Ray, RayPacket, Real, Vec3,
 };
@@ -10,7 +10,7 @@ use super::whitted::{
     count_hit, Kind, Shading, AWAY_FROM_PLANE, NO_OCCLUDER, OCCLUDERS, SHADOW_SHORTEN,
 };
 use super::{Camera, PointLight, SurfacePoint, Whitted};
-use crate::stats::Tally;
+use crate::stats::{LaneWork, Tally, WorkCounter};
 use crate::Color;
 use accel::SKIP_NONE;
 
@@ -81,7 +81,7 @@ impl<'a> Whitted<'a> {
     /// `(x + l % 2, y + l / 2)`, traced when `active` has it; each is [`Whitted::pixel`]'s
     /// colour for that pixel, bit for bit, traced as packets (see [`Whitted::trace_packet`]).
     #[inline]
-    pub fn pixels_2x2<C: Counter>(
+    pub fn pixels_2x2<C: WorkCounter>(
         &self,
         camera: &Camera,
         (x, y): (u32, u32),
@@ -89,14 +89,31 @@ impl<'a> Whitted<'a> {
         samples: &[(Real, Real)],
         tally: &mut Tally<C>,
     ) -> [Color; LANES] {
+        let mut work = LaneWork::default();
+        self.pixels_2x2_counted(camera, (x, y), active, samples, tally, &mut work)
+    }
+
+    /// [`Whitted::pixels_2x2`], adding each lane's work (the packet queries', the rays traced
+    /// one by one, the rays cast, over all samples) to `work` when `C` counts. The packet
+    /// queries' work goes to `work.packets` alone, not to the tally's counter.
+    #[inline]
+    pub fn pixels_2x2_counted<C: WorkCounter>(
+        &self,
+        camera: &Camera,
+        (x, y): (u32, u32),
+        active: LaneMask,
+        samples: &[(Real, Real)],
+        tally: &mut Tally<C>,
+        work: &mut LaneWork<C::Lanes>,
+    ) -> [Color; LANES] {
         // An inactive lane repeats pixel (x, y): a valid ray that is never traced.
         let rays_at = |(dx, dy): (Real, Real)| camera.packet_2x2((x, y), active, dx, dy);
         if let [offset] = samples {
-            return self.trace_ray_packet(&rays_at(*offset), active, tally);
+            return self.trace_ray_packet_counted(&rays_at(*offset), active, tally, work);
         }
         let mut sum = [Color::ZERO; LANES];
         for &offset in samples {
-            let c = self.trace_ray_packet(&rays_at(offset), active, tally);
+            let c = self.trace_ray_packet_counted(&rays_at(offset), active, tally, work);
             for l in 0..LANES {
                 sum[l] += c[l];
             }
@@ -110,9 +127,9 @@ impl<'a> Whitted<'a> {
     /// integrator's own code. Every lane's colour and the
     /// ray and hit tallies are those of [`Whitted::trace`], bit for bit.
     ///
-    /// The accelerator's work is not counted (a packet's traversal steps are not a ray's), so
-    /// the counting pass ([`crate::count_work`]) traces ray by ray.
-    pub fn trace_packet<C: Counter>(
+    /// The accelerator's work is not counted here (see [`Whitted::pixels_2x2_counted`] for the
+    /// per-lane counts of packets); the counting pass ([`crate::count_work`]) traces ray by ray.
+    pub fn trace_packet<C: WorkCounter>(
         &self,
         rays: &[Ray; LANES],
         active: LaneMask,
@@ -123,37 +140,57 @@ impl<'a> Whitted<'a> {
 
     /// [`Whitted::trace_packet`] for a packet made from lanes (a camera's
     /// [`Camera::packet_2x2`]); `active` must be a subset of its lanes.
-    pub fn trace_ray_packet<C: Counter>(
+    pub fn trace_ray_packet<C: WorkCounter>(
         &self,
         packet: &RayPacket,
         active: LaneMask,
         tally: &mut Tally<C>,
     ) -> [Color; LANES] {
+        self.trace_ray_packet_counted(packet, active, tally, &mut LaneWork::default())
+    }
+
+    /// [`Whitted::trace_ray_packet`], adding each lane's work to `work` as
+    /// [`Whitted::pixels_2x2_counted`] does.
+    pub fn trace_ray_packet_counted<C: WorkCounter>(
+        &self,
+        packet: &RayPacket,
+        active: LaneMask,
+        tally: &mut Tally<C>,
+        work: &mut LaneWork<C::Lanes>,
+    ) -> [Color; LANES] {
         OCCLUDERS.with(|cell| match cell.try_borrow_mut() {
             Ok(mut occ) => {
                 occ.prepare(self.world, self.max_depth);
-                self.radiance_packet(packet, active, tally, Some(&mut occ.prims))
+                self.radiance_packet(packet, active, tally, Some(&mut occ.prims), work)
             }
-            Err(_) => self.radiance_packet(packet, active, tally, None),
+            Err(_) => self.radiance_packet(packet, active, tally, None, work),
         })
     }
 
-    fn radiance_packet<C: Counter>(
+    fn radiance_packet<C: WorkCounter>(
         &self,
         packet: &RayPacket,
         active: LaneMask,
         tally: &mut Tally<C>,
         mut occluders: Option<&mut Vec<u32>>,
+        work: &mut LaneWork<C::Lanes>,
     ) -> [Color; LANES] {
         let w = self.world;
-        let hits = self
-            .accel
-            .nearest_packet(w, packet, &[Real::INFINITY; LANES], active);
+        let hits = self.accel.nearest_packet_counted(
+            w,
+            packet,
+            &[Real::INFINITY; LANES],
+            active,
+            &mut work.packets,
+        );
         let mut color = [Color::ZERO; LANES];
         let mut live = [None; LANES];
         for l in 0..LANES {
             if active >> l & 1 == 0 {
                 continue;
+            }
+            if C::COUNTS {
+                work.rays[l] += 1;
             }
             match count_hit(tally, Kind::Primary, hits[l]) {
                 Some(hit) => live[l] = Some(hit),
@@ -183,6 +220,9 @@ impl<'a> Whitted<'a> {
                     continue;
                 };
                 tally.rays.shadow += 1;
+                if C::COUNTS {
+                    work.rays[l] += 1;
+                }
                 if samples.away >> l & 1 != 0 {
                     skip[l] = sh.convex_prim;
                 }
@@ -196,6 +236,7 @@ impl<'a> Whitted<'a> {
                 // The last occluder, tested against those lanes at once (the packet test gives
                 // each lane the single-ray test's answer).
                 let t_max = Lanes::from_array(samples.t_max);
+                work.packets.intersection_tests(cached);
                 let blocked = w
                     .intersect_packet(slot, &samples.packet, t_max, cached)
                     .mask;
@@ -204,9 +245,14 @@ impl<'a> Whitted<'a> {
             }
             let mut occluded = cached;
             if trace != 0 {
-                let found =
-                    self.accel
-                        .occluder_packet(w, &samples.packet, &samples.t_max, trace, &skip);
+                let found = self.accel.occluder_packet_counted(
+                    w,
+                    &samples.packet,
+                    &samples.t_max,
+                    trace,
+                    &skip,
+                    &mut work.packets,
+                );
                 for (l, f) in found.iter().enumerate() {
                     if let Some(p) = f {
                         occluded |= 1 << l;
@@ -235,8 +281,15 @@ impl<'a> Whitted<'a> {
         }
         for l in 0..LANES {
             if let Some(sh) = &shading[l] {
+                let before = (tally.counter.counts(), tally.rays.total());
                 color[l] =
                     self.ambient_and_secondary(sh, color[l], 0, tally, occluders.as_deref_mut());
+                if C::COUNTS {
+                    let (after, s) = (tally.counter.counts(), &mut work.single[l]);
+                    s.traversal_steps += after.traversal_steps - before.0.traversal_steps;
+                    s.intersection_tests += after.intersection_tests - before.0.intersection_tests;
+                    work.rays[l] += tally.rays.total() - before.1;
+                }
             }
         }
         color

@@ -206,3 +206,111 @@ fn tiles_reach_the_observer_and_cover_the_image() {
     assert!(out.aovs.steps.is_none());
     assert_eq!(Aov::Primitive.channels(), ["primitive"]);
 }
+
+fn in_pool<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> R {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+fn counts_sum_to_the_totals<P: Precision>() {
+    let scene = example();
+    let (w, h) = (48, 32);
+    let counts = Settings {
+        aovs: AovSet::parse_list("steps,tests,rays").unwrap(),
+        spp: 2,
+        ..Settings::default()
+    };
+    let plain = render::<P>(
+        &scene,
+        AccelKind::Kd,
+        w,
+        h,
+        &Settings {
+            spp: 2,
+            ..Settings::default()
+        },
+    );
+    for kind in [AccelKind::None, AccelKind::Bsp, AccelKind::Kd] {
+        let one = in_pool(1, || render::<P>(&scene, kind, w, h, &counts));
+        let two = in_pool(2, || render::<P>(&scene, kind, w, h, &counts));
+        // The image and the ray counts are the plain render's.
+        assert_eq!(bits(&one), bits(&plain), "{kind:?}");
+        assert_eq!(one.stats.rays, plain.stats.rays, "{kind:?}");
+        assert_eq!(one.stats.hits, plain.stats.hits, "{kind:?}");
+        let (steps, tests, rays) = one.aovs.count_sums();
+        assert_eq!(steps, one.stats.work.traversal_steps, "{kind:?}");
+        assert_eq!(tests, one.stats.work.intersection_tests, "{kind:?}");
+        assert_eq!(rays, one.stats.rays.total(), "{kind:?}");
+        assert!(tests > 0);
+        // Brute force takes no steps; the trees do.
+        assert_eq!(steps == 0, kind == AccelKind::None, "{kind:?}");
+        // Every pixel casts its 2 primary rays at least.
+        assert!(one.aovs.rays.as_ref().unwrap().iter().all(|&r| r >= 2));
+        // The counts do not depend on the threads.
+        assert_eq!(one.aovs, two.aovs, "{kind:?}");
+        assert_eq!(one.stats, two.stats, "{kind:?}");
+    }
+    // Windows on the tile grid (16 pixels) count their pixels as the whole image does.
+    let full = render::<P>(&scene, AccelKind::Kd, w, h, &counts);
+    let world = P::world(&scene).unwrap();
+    let camera = P::camera(scene.camera.as_ref(), &world, w, h).unwrap();
+    let accel = P::build_accel(AccelKind::Kd, &world, &AccelParams::default());
+    let band = Window {
+        x0: 0,
+        x1: w,
+        y0: 16,
+        y1: 32,
+    };
+    let part =
+        P::render_window(&world, &accel, &camera, &band, &counts, Control::default()).unwrap();
+    for y in band.y0..band.y1 {
+        for x in band.x0..band.x1 {
+            assert_eq!(
+                part.aovs.get(x, y - band.y0),
+                full.aovs.get(x, y),
+                "({x}, {y})"
+            );
+        }
+    }
+}
+
+#[test]
+fn counts_sum_to_the_totals_f32() {
+    counts_sum_to_the_totals::<F32>();
+}
+
+#[test]
+fn counts_sum_to_the_totals_f64() {
+    counts_sum_to_the_totals::<F64>();
+}
+
+fn one_sphere_counts<P: Precision>() {
+    // One sphere lit from the camera: a hit pixel casts its primary ray (one test of the one
+    // primitive) and a shadow ray that leaves the convex sphere and tests nothing; a miss pixel
+    // casts its primary ray, which brute force tests against the sphere.
+    let s = Settings {
+        aovs: AovSet::parse_list("tests,rays,steps,primitive").unwrap(),
+        ..Settings::default()
+    };
+    let out = render::<P>(&sphere(), AccelKind::None, 9, 9, &s);
+    let a = &out.aovs;
+    for (i, &p) in a.primitive.as_ref().unwrap().iter().enumerate() {
+        let hit = p == 0;
+        assert_eq!(a.rays.as_ref().unwrap()[i], 1 + u32::from(hit), "pixel {i}");
+        assert_eq!(a.tests.as_ref().unwrap()[i], 1, "pixel {i}");
+        assert_eq!(a.steps.as_ref().unwrap()[i], 0, "pixel {i}");
+    }
+}
+
+#[test]
+fn one_sphere_counts_f32() {
+    one_sphere_counts::<F32>();
+}
+
+#[test]
+fn one_sphere_counts_f64() {
+    one_sphere_counts::<F64>();
+}
