@@ -4,7 +4,9 @@
 //!
 //! Each tile is an OpenEXR file whose display window is the whole image and whose data window
 //! is the tile (OpenEXR's region of interest, as pbrt writes partial images). The tiles must
-//! share the display window and the channels, must not overlap, and must cover the image;
+//! share the display window and the channels (`R`, `G`, `B` and the same AOV channels of
+//! `render --aov`, kept with their types: see [`crate::exr_aov`]), must not overlap, and must
+//! cover the image;
 //! otherwise the command lists what is wrong (the overlapping or the missing pixel ranges),
 //! exits with status 2 and writes nothing. With `--stats OUT.json` it also sums the tiles'
 //! statistics documents, found beside each tile: `TILE.exr`'s is `TILE.json` ([`stats_path`]).
@@ -20,7 +22,7 @@ use crate::Failure;
 use anyhow::anyhow;
 use clap::Parser;
 use serde_json::{Map, Value};
-use shade::{Film, Window};
+use shade::{AovSet, Aovs, Film, Window};
 use std::path::{Path, PathBuf};
 
 /// Put the EXR tiles of a frame back together into the whole image.
@@ -186,10 +188,10 @@ fn channel_names(c: &[(String, String)]) -> String {
         .join(", ")
 }
 
-/// The tiles' common display window size; an error naming the first tile that differs from
-/// the first in its display window, its channels or its identity (the [`IDENTITY`] attribute,
-/// or its absence), or channels other than `render`'s.
-fn check_alike(tiles: &[TileHeader]) -> Result<(u32, u32), Failure> {
+/// The tiles' common display window size and AOVs; an error naming the first tile that
+/// differs from the first in its display window, its channels or its identity (the
+/// [`IDENTITY`] attribute, or its absence), or channels other than `render`'s.
+fn check_alike(tiles: &[TileHeader]) -> Result<((u32, u32), AovSet), Failure> {
     let first = &tiles[0];
     let shown = |id: &Option<String>| match id {
         Some(s) => format!("{IDENTITY} \"{s}\""),
@@ -233,15 +235,23 @@ fn check_alike(tiles: &[TileHeader]) -> Result<(u32, u32), Failure> {
         .iter()
         .map(|n| (n.to_string(), "F32".to_string()))
         .collect();
-    if first.channels != want {
+    let rgb: Vec<(String, String)> = first
+        .channels
+        .iter()
+        .filter(|(n, _)| CHANNELS.contains(&n.as_str()))
+        .cloned()
+        .collect();
+    if rgb != want {
         return Err(input(format!(
-            "{}: channels {}; expected those render writes, {}",
+            "{}: channels {}; expected those render writes, {} (and the AOV channels of --aov)",
             first.path.display(),
             channel_names(&first.channels),
             channel_names(&want)
         )));
     }
-    Ok(first.image)
+    let aovs = crate::exr_aov::aov_set(&first.channels)
+        .map_err(|e| input(format!("{}: {e}", first.path.display())))?;
+    Ok((first.image, aovs))
 }
 
 /// Every pair of tiles that share pixels, with the pixels they share.
@@ -318,8 +328,14 @@ fn listed(what: &str, items: &[String]) -> String {
     s
 }
 
-/// Reads the R, G and B samples of `tile` into `film` (the whole image, `width` wide).
-fn read_pixels(tile: &TileHeader, pixels: &mut [glam::Vec3], width: u32) -> Result<(), Failure> {
+/// Reads the R, G and B samples of `tile` into `pixels` (the whole image, `width` wide), and
+/// its AOV channels into `aovs` (the whole image's).
+fn read_pixels(
+    tile: &TileHeader,
+    pixels: &mut [glam::Vec3],
+    aovs: &mut Aovs,
+    width: u32,
+) -> Result<(), Failure> {
     use exr::prelude::{read, FlatSamples, ReadChannels, ReadLayers};
     let shown = tile.path.display();
     let image = read()
@@ -359,6 +375,13 @@ fn read_pixels(tile: &TileHeader, pixels: &mut [glam::Vec3], width: u32) -> Resu
             let dst = (w.y0 as usize + y) * width as usize + w.x0 as usize + x;
             pixels[dst] = glam::Vec3::new(r[i], g[i], b[i]);
         }
+    }
+    let set = aovs.set();
+    if !set.is_empty() {
+        let list = &layer.channel_data.list;
+        let part = crate::exr_aov::read(list, set, (tw as u32, th as u32))
+            .map_err(|e| input(format!("{shown}: {e}")))?;
+        aovs.paste(&part, w.x0, w.y0);
     }
     Ok(())
 }
@@ -528,7 +551,13 @@ pub fn run(args: &AssembleArgs) -> Result<(), Failure> {
     for t in &args.tiles {
         headers.push(read_header(t)?);
     }
-    let (width, height) = check_alike(&headers)?;
+    let ((width, height), aov_set) = check_alike(&headers)?;
+    if format == Format::Png && !aov_set.is_empty() {
+        return Err(input(format!(
+            "{}: the tiles hold AOV channels ({aov_set}), which a PNG cannot: use an .exr output",
+            args.output.display()
+        )));
+    }
     // The whole image keeps the tiles' identity: it is the one-machine render byte for byte.
     let identity = headers[0].identity.clone();
     let overlapping = overlaps(&headers);
@@ -553,15 +582,16 @@ pub fn run(args: &AssembleArgs) -> Result<(), Failure> {
         .map(|_| sum_stats(&headers))
         .transpose()?;
     let mut pixels = vec![glam::Vec3::ZERO; width as usize * height as usize];
+    let mut aovs = Aovs::new(aov_set, width, height);
     for h in &headers {
-        read_pixels(h, &mut pixels, width)?;
+        read_pixels(h, &mut pixels, &mut aovs, width)?;
     }
     let film = Film::from_pixels(width, height, pixels)
         .ok_or_else(|| Failure::Other(anyhow!("the assembled film has the wrong size")))?;
     // Atomically, as every output: temporary files renamed over the targets.
     crate::write_outputs(
         &args.output,
-        &film,
+        (&film, &aovs),
         &Placement::full(width, height),
         format,
         args.linear_png,

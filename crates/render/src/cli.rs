@@ -118,6 +118,12 @@ pub struct Args {
     /// Write render statistics as JSON to this file.
     #[arg(long, value_name = "FILE.json")]
     pub stats: Option<PathBuf>,
+    /// Extra channels in the EXR output beside R, G, B (comma-separated, any subset, any
+    /// order): depth (Z), normal (N.X, N.Y, N.Z), albedo (albedo.R, .G, .B), primitive (UINT),
+    /// and the render's per-pixel work counts steps, tests, rays (UINT, summed over --spp
+    /// samples). See docs/aov.md.
+    #[arg(long, value_name = "LIST", value_parser = parse_aovs)]
+    pub aov: Option<shade::AovSet>,
     /// No progress bar, warnings or summary.
     #[arg(short, long)]
     pub quiet: bool,
@@ -167,6 +173,11 @@ fn parse_orbit(s: &str) -> Result<f64, String> {
         .ok()
         .filter(|v| v.is_finite())
         .ok_or_else(|| format!("'{s}' is not a finite number of degrees"))
+}
+
+/// `--aov`: a list of AOV names.
+fn parse_aovs(s: &str) -> Result<shade::AovSet, String> {
+    shade::AovSet::parse_list(s).map_err(|e| e.to_string())
 }
 
 /// `--camera`: a look-at camera.

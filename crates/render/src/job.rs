@@ -24,6 +24,10 @@ pub struct Outcome {
     pub lights: usize,
     /// The scene had no light: a white headlight was put at the camera.
     pub added_headlight: bool,
+    /// With per-pixel counts (`--aov steps`, `tests` or `rays`): the render's own traversal
+    /// steps and intersection tests (its packets, counted lane by lane) and its rays, which
+    /// the per-pixel counts sum to; not the counting pass's.
+    pub pixel_work: Option<(accel::RayCounts, u64)>,
 }
 
 /// Why a job stopped.

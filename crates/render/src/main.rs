@@ -3,7 +3,7 @@
 //! `render SCENE.{nff,obj,gltf,glb} [-o OUT.png|OUT.exr] [--accel KIND] [--width W]
 //! [--height H] [--camera FROM,AT,UP,FOV] [--light X,Y,Z[,R,G,B]]... [--allow-outside-uris]
 //! [--precision f32|f64] [--spp N] [--depth D] [--ambient K] [--threads N] [--linear-png]
-//! [--stats FILE.json] [--quiet] [--crop X0,X1,Y0,Y1 | --pixel-bounds X0,X1,Y0,Y1 | --tiles N
+//! [--stats FILE.json] [--aov LIST] [--quiet] [--crop X0,X1,Y0,Y1 | --pixel-bounds X0,X1,Y0,Y1 | --tiles N
 //! --tile I] [--frames N --orbit DEGREES [--frame K]]`, and
 //! `render assemble -o OUT.exr|OUT.png [--stats OUT.json] [--linear-png] TILE.exr...`
 //! ([`assemble`]), which puts the tiles of a frame rendered on several machines back together.
@@ -21,6 +21,7 @@ mod assemble;
 mod atomic;
 mod cli;
 mod crop;
+mod exr_aov;
 mod frames;
 mod interrupt;
 mod job;
@@ -105,13 +106,13 @@ impl Stages for Progress<'_> {
     }
 }
 
-/// Writes `film` (the pixels of `at.window`) to `path` in `format` and, with `stats`, the
+/// Writes `film` and `aovs` (the pixels of `at.window`) to `path` in `format` and, with `stats`, the
 /// statistics document beside it (`identity`: the EXR's [`output::IDENTITY`] attribute); both
 /// through temporary files renamed over their targets
 /// once both are written, so a failure leaves both previous files as they were.
 fn write_outputs<S: serde::Serialize>(
     path: &Path,
-    film: &shade::Film,
+    (film, aovs): (&shade::Film, &shade::Aovs),
     at: &Placement,
     format: Format,
     linear_png: bool,
@@ -120,7 +121,7 @@ fn write_outputs<S: serde::Serialize>(
 ) -> anyhow::Result<()> {
     let image_file = (|| -> anyhow::Result<AtomicFile> {
         let mut f = AtomicFile::create(path)?;
-        output::write(film, at, &mut f, format, linear_png, identity)?;
+        output::write_with_aovs(film, aovs, at, &mut f, format, linear_png, identity)?;
         Ok(f)
     })()
     .with_context(|| format!("{}: cannot write {}", path.display(), format.name()))?;
@@ -181,6 +182,12 @@ fn run(args: &Args) -> Result<(), Failure> {
         .map_err(|e| Failure::Input(anyhow!("{e}")))?;
     // Check what can be checked before any work.
     let format = Format::from_path(&args.output).map_err(Failure::Input)?;
+    if let (Some(aovs), Format::Png) = (args.aov, format) {
+        return Err(input(format!(
+            "{}: --aov {aovs} writes extra channels, which a PNG cannot hold: use an .exr output",
+            args.output.display()
+        )));
+    }
     let region = args.region().map_err(input)?;
     args.check_frame().map_err(input)?;
     let frame_list = frames::frames_to_render(args.frames, args.orbit.unwrap_or(0.0), args.frame);
@@ -286,6 +293,7 @@ fn run(args: &Args) -> Result<(), Failure> {
         max_depth: args.depth,
         ambient: args.ambient,
         spp: args.spp,
+        aovs: args.aov.unwrap_or_default(),
         ..Settings::default()
     };
     let tiles = settings.window_tile_count(&window);
@@ -344,7 +352,7 @@ fn run(args: &Args) -> Result<(), Failure> {
             .then(|| identity(args, scene_digest, outcome.frame, (width, height)));
         write_outputs(
             &path,
-            &outcome.rendered.film,
+            (&outcome.rendered.film, &outcome.rendered.aovs),
             &placement,
             format,
             args.linear_png,
@@ -425,6 +433,7 @@ fn stats_document(args: &Args, o: &Outcome, size: (u32, u32), window: Option<Win
         y1: w.y1,
     });
     render.frame = o.frame.index;
+    render.pixel_counts = o.pixel_work.map(stats::PixelCounts::new);
     StatsFile {
         scene: SceneSection {
             triangles: o.triangles as u64,
@@ -508,6 +517,13 @@ fn summary(
         "hits {} primary, {} shadow, {} reflection, {} refraction",
         s.hits.primary, s.hits.shadow, s.hits.reflection, s.hits.refraction
     );
+    if let Some((w, rays)) = o.pixel_work {
+        eprintln!(
+            "per-pixel counts (the render's own packets, the --aov channels): {} traversal \
+             steps, {} intersection tests, {rays} rays",
+            w.traversal_steps, w.intersection_tests
+        );
+    }
     if let Some(counting_s) = o.counting_seconds {
         let rays = s.rays.total().max(1) as f64;
         eprintln!(

@@ -11,7 +11,7 @@
 use anyhow::{bail, Result};
 use image::codecs::png::PngEncoder;
 use image::ImageEncoder;
-use shade::{Film, Window};
+use shade::{Aovs, Film, Window};
 use std::io::{Seek, Write};
 use std::path::Path;
 
@@ -104,6 +104,71 @@ impl Placement {
     }
 }
 
+/// [`write`] with the AOV channels of `aovs` (the same window as `film`) beside `R`, `G`, `B`
+/// in the EXR layer (see [`crate::exr_aov`]); without AOVs, exactly [`write`]. A PNG cannot
+/// hold them: an error that says to use `.exr`.
+pub fn write_with_aovs<W: Write + Seek>(
+    film: &Film,
+    aovs: &Aovs,
+    at: &Placement,
+    out: &mut W,
+    format: Format,
+    linear_png: bool,
+    identity: Option<&str>,
+) -> Result<()> {
+    if aovs.set().is_empty() {
+        return write(film, at, out, format, linear_png, identity);
+    }
+    if format == Format::Png {
+        bail!(
+            "AOV channels ({}) need an OpenEXR output: use .exr",
+            aovs.set()
+        );
+    }
+    if (aovs.width(), aovs.height()) != (film.width(), film.height()) {
+        bail!(
+            "AOVs of {}x{} pixels for a {}x{} film",
+            aovs.width(),
+            aovs.height(),
+            film.width(),
+            film.height()
+        );
+    }
+    use exr::prelude::{Encoding, Image, Layer, WritableImage};
+    let (image, attributes) = exr_attributes(at, identity)?;
+    let size = (film.width() as usize, film.height() as usize);
+    let channels = crate::exr_aov::channels(film, aovs);
+    let layer = Layer::new(size, attributes, Encoding::default(), channels);
+    Image::new(image, layer)
+        .write()
+        .to_buffered(out)
+        .map_err(anyhow::Error::from)
+}
+
+/// The image attributes (display window: the whole image) and layer attributes (position:
+/// the window's corner; the identity) of an EXR of a film at `at`.
+fn exr_attributes(
+    at: &Placement,
+    identity: Option<&str>,
+) -> Result<(exr::prelude::ImageAttributes, exr::prelude::LayerAttributes)> {
+    use exr::prelude::{
+        AttributeValue, ImageAttributes, IntegerBounds, LayerAttributes, Text, Vec2,
+    };
+    let (iw, ih) = at.image;
+    let display = IntegerBounds::new(Vec2(0, 0), Vec2(iw as usize, ih as usize));
+    let position = Vec2(at.window.x0 as i32, at.window.y0 as i32);
+    let mut attributes = LayerAttributes::default().with_position(position);
+    if let Some(id) = identity {
+        let Some(text) = Text::new_or_none(id) else {
+            bail!("the identity {id:?} is not Latin-1 text");
+        };
+        attributes
+            .other
+            .insert(Text::from(IDENTITY), AttributeValue::Text(text));
+    }
+    Ok((ImageAttributes::new(display), attributes))
+}
+
 /// Encodes `film`, the pixels of `at.window` of the image, in `format` into `out` (a file being
 /// written atomically, in `render`); `linear_png` skips the sRGB curve for PNG. To EXR,
 /// `identity` (if any) goes into the [`IDENTITY`] attribute; it must be Latin-1.
@@ -136,35 +201,17 @@ pub fn write<W: Write + Seek>(
                 .map_err(anyhow::Error::from)
         }
         Format::Exr => {
-            use exr::prelude::{
-                AttributeValue, Encoding, Image, ImageAttributes, IntegerBounds, Layer,
-                LayerAttributes, SpecificChannels, Text, Vec2, WritableImage,
-            };
+            use exr::prelude::{Encoding, Image, Layer, SpecificChannels, Vec2, WritableImage};
             let w = film.width() as usize;
             let px = film.pixels();
             let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
                 let p = px[y * w + x];
                 (p.x, p.y, p.z)
             });
-            let (iw, ih) = at.image;
-            let display = IntegerBounds::new(Vec2(0, 0), Vec2(iw as usize, ih as usize));
-            let position = Vec2(at.window.x0 as i32, at.window.y0 as i32);
-            let mut attributes = LayerAttributes::default().with_position(position);
-            if let Some(id) = identity {
-                let Some(text) = Text::new_or_none(id) else {
-                    bail!("the identity {id:?} is not Latin-1 text");
-                };
-                attributes
-                    .other
-                    .insert(Text::from(IDENTITY), AttributeValue::Text(text));
-            }
-            let layer = Layer::new(
-                (w, film.height() as usize),
-                attributes,
-                Encoding::default(),
-                channels,
-            );
-            Image::new(ImageAttributes::new(display), layer)
+            let (image, attributes) = exr_attributes(at, identity)?;
+            let size = (w, film.height() as usize);
+            let layer = Layer::new(size, attributes, Encoding::default(), channels);
+            Image::new(image, layer)
                 .write()
                 .to_buffered(out)
                 .map_err(anyhow::Error::from)

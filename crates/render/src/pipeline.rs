@@ -93,14 +93,23 @@ pub fn run<P: Precision>(
             P::render_window(world, &accel, camera, &job.window, job.settings, control)
                 .map_err(Stop::Cancelled)?;
         let render_seconds = t_render.elapsed().as_secs_f64();
+        let pixel_work = job
+            .settings
+            .aovs
+            .has_counts()
+            .then(|| (rendered.stats.work, rendered.stats.rays.total()));
 
         let mut counting_seconds = None;
         if job.count_work {
             stages.counting();
             let t_count = std::time::Instant::now();
-            let counted =
-                P::count_work_window(world, &accel, camera, &job.window, job.settings, control)
-                    .map_err(Stop::Cancelled)?;
+            // The paper's counted scalar pass: the image again, no AOVs.
+            let plain = Settings {
+                aovs: shade::AovSet::EMPTY,
+                ..*job.settings
+            };
+            let counted = P::count_work_window(world, &accel, camera, &job.window, &plain, control)
+                .map_err(Stop::Cancelled)?;
             counting_seconds = Some(t_count.elapsed().as_secs_f64());
             // The same image, rays and hits (shade's tests check it); the work is the new
             // figure.
@@ -124,6 +133,7 @@ pub fn run<P: Precision>(
             spheres: figures.spheres,
             lights,
             added_headlight,
+            pixel_work,
         })
         .map_err(Stop::Write)?;
     }

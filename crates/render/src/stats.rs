@@ -5,7 +5,8 @@
 //! "render": {"seconds", "counting_seconds", "width", "height", "spp", "rays": {"primary",
 //! "shadow", "reflection", "refraction"}, "hits": {...}, "traversal_steps", "intersection_tests",
 //! and for a window of the image "window": {"x0", "x1", "y0", "y1"}, for a frame of a sequence
-//! "frame"},
+//! "frame", with `--aov` counts "pixel_counts": {"source", "traversal_steps",
+//! "intersection_tests", "rays"}, the render path's totals the per-pixel channels sum to},
 //! "memory": {"primitive_bytes", "shading_bytes", "accel_bytes", "bytes_per_primitive"}}`. The accel section takes any
 //! further keys (tree structure figures) through [`AccelSection::extra`].
 
@@ -91,6 +92,32 @@ pub struct RenderSection {
     /// The frame's number in a `--frames` sequence.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub frame: Option<u32>,
+    /// With `--aov` counts: the totals of the per-pixel channels, from the render itself.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pixel_counts: Option<PixelCounts>,
+}
+
+/// The render path's own work (`render.pixel_counts`): what the `steps`, `tests` and `rays`
+/// AOV channels sum to over the pixels rendered. `traversal_steps` and `intersection_tests`
+/// beside it in `render` are the paper's N_TS and N_IT, from the separate scalar counting pass.
+#[derive(Debug, Serialize)]
+pub struct PixelCounts {
+    /// Says where the counts come from.
+    pub source: &'static str,
+    pub traversal_steps: u64,
+    pub intersection_tests: u64,
+    pub rays: u64,
+}
+
+impl PixelCounts {
+    pub fn new((work, rays): (accel::RayCounts, u64)) -> PixelCounts {
+        PixelCounts {
+            source: "the render: 2x2 packets counted per lane, other rays one by one (docs/aov.md)",
+            traversal_steps: work.traversal_steps,
+            intersection_tests: work.intersection_tests,
+            rays,
+        }
+    }
 }
 
 /// A window of the image: columns `x0..x1`, rows `y0..y1` (half-open).
@@ -143,6 +170,7 @@ impl RenderSection {
             intersection_tests: s.work.intersection_tests,
             window: None,
             frame: None,
+            pixel_counts: None,
         }
     }
 }
