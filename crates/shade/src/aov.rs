@@ -100,6 +100,9 @@ impl fmt::Display for Aov {
     }
 }
 
+/// The bits of the count kinds in an [`AovSet`].
+const COUNT_BITS: u8 = 1 << Aov::Steps as u8 | 1 << Aov::Tests as u8 | 1 << Aov::Rays as u8;
+
 /// A set of [`Aov`] kinds (empty by default); iterates in [`Aov::ALL`]'s order.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct AovSet(u8);
@@ -160,13 +163,15 @@ impl AovSet {
     }
 
     /// Whether any of `steps`, `tests`, `rays` is in the set.
+    #[inline]
     pub fn has_counts(&self) -> bool {
-        self.iter().any(Aov::is_count)
+        self.0 & COUNT_BITS != 0
     }
 
     /// Whether any of `depth`, `normal`, `albedo`, `primitive` is in the set.
+    #[inline]
     pub fn has_surface(&self) -> bool {
-        self.iter().any(|a| !a.is_count())
+        self.0 & !COUNT_BITS != 0
     }
 
     /// The kinds in the set, in [`Aov::ALL`]'s order.

@@ -14,7 +14,7 @@
 //! its 2x2 block only, not on the thread or on what was traced before; they are sums over the
 //! pixel's samples.
 
-use super::acc::{LaneCounts, Query, RayCounts, LANES};
+use super::acc::{Query, RayCounts, LANES};
 use super::geo::{Real, LANES_ARE_SIMD};
 use super::whitted::{NO_OCCLUDER, OCCLUDERS};
 use super::{Camera, SurfacePoint, Whitted};
@@ -111,7 +111,7 @@ impl Whitted<'_> {
                     let active = (0..LANES as u32)
                         .filter(|&l| inside(l))
                         .fold(0, |m, l| m | 1 << l);
-                    let mut work = LaneWork::<LaneCounts>::default();
+                    let mut work = LaneWork::default();
                     let c = self.pixels_2x2_counted(
                         camera,
                         (x, y),

@@ -53,9 +53,10 @@ impl AddAssign for RenderStats {
 
 /// An accelerator counter whose totals can be read back: [`RayCounts`], or [`NoCount`] (zeros),
 /// so that the uncounted render path is compiled without any counting; `Lanes` is its
-/// counterpart for packet queries, per lane.
+/// counterpart for a packet's lanes, one pixel each ([`LaneWork`], or [`NoCount`], a
+/// zero-sized no-op).
 pub trait WorkCounter: Counter + Default {
-    type Lanes: LaneCounter + Default;
+    type Lanes: LaneTally;
     fn counts(&self) -> RayCounts;
 }
 
@@ -68,26 +69,41 @@ impl WorkCounter for NoCount {
 }
 
 impl WorkCounter for RayCounts {
-    type Lanes = LaneCounts;
+    type Lanes = LaneWork;
     #[inline]
     fn counts(&self) -> RayCounts {
         *self
     }
 }
 
+/// The per-lane work of a packet's pixels: the packet queries' counts ([`LaneCounter`]), plus
+/// the work of rays traced one by one for a lane and the rays cast for it.
+pub trait LaneTally: LaneCounter + Default {
+    /// Adds `work`, done by lane `l`'s rays traced one by one.
+    fn add_single(&mut self, l: usize, work: RayCounts);
+    /// Adds `n` rays cast for lane `l`.
+    fn add_rays(&mut self, l: usize, n: u64);
+}
+
+impl LaneTally for NoCount {
+    #[inline(always)]
+    fn add_single(&mut self, _l: usize, _work: RayCounts) {}
+    #[inline(always)]
+    fn add_rays(&mut self, _l: usize, _n: u64) {}
+}
+
 /// The work of a packet's lanes, each lane one pixel's: what its packet queries cost
-/// (`packets`, a [`LaneCounter`]), what its rays traced one by one cost (`single`: mirror and
-/// transmitted rays and the shadow rays from their hits; also in the [`Tally`]'s counter), and
-/// the rays cast for it of every kind. Filled only when the counter counts
-/// ([`Counter::COUNTS`]).
+/// (`packets`), what its rays traced one by one cost (`single`: mirror and transmitted rays
+/// and the shadow rays from their hits; these are also in the [`Tally`]'s counter, the
+/// packets' are not), and the rays cast for it, of every kind.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct LaneWork<L> {
-    pub packets: L,
+pub struct LaneWork {
+    pub packets: LaneCounts,
     pub single: [RayCounts; LANES],
     pub rays: [u64; LANES],
 }
 
-impl LaneWork<LaneCounts> {
+impl LaneWork {
     /// Lane `l`'s traversal steps, intersection tests and rays.
     pub fn lane(&self, l: usize) -> (u64, u64, u64) {
         let (p, s) = (self.packets.lane(l), self.single[l]);
@@ -96,6 +112,29 @@ impl LaneWork<LaneCounts> {
             p.intersection_tests + s.intersection_tests,
             self.rays[l],
         )
+    }
+}
+
+impl LaneCounter for LaneWork {
+    const COUNTS: bool = true;
+    #[inline(always)]
+    fn traversal_steps(&mut self, lanes: accel::LaneMask) {
+        self.packets.traversal_steps(lanes);
+    }
+    #[inline(always)]
+    fn intersection_tests(&mut self, lanes: accel::LaneMask) {
+        self.packets.intersection_tests(lanes);
+    }
+}
+
+impl LaneTally for LaneWork {
+    #[inline(always)]
+    fn add_single(&mut self, l: usize, work: RayCounts) {
+        self.single[l] += work;
+    }
+    #[inline(always)]
+    fn add_rays(&mut self, l: usize, n: u64) {
+        self.rays[l] += n;
     }
 }
 

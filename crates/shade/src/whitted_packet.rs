@@ -10,7 +10,7 @@ use super::whitted::{
     count_hit, Kind, Shading, AWAY_FROM_PLANE, NO_OCCLUDER, OCCLUDERS, SHADOW_SHORTEN,
 };
 use super::{Camera, PointLight, SurfacePoint, Whitted};
-use crate::stats::{LaneWork, Tally, WorkCounter};
+use crate::stats::{LaneTally, Tally, WorkCounter};
 use crate::Color;
 use accel::SKIP_NONE;
 
@@ -18,8 +18,13 @@ impl<'a> Whitted<'a> {
     /// [`Whitted::shading`] for each lane with a hit, four lanes at a time where they hit
     /// triangles ([`super::World::surface_lanes`], [`offset_ray_origin_lanes`]): the same
     /// frames, bit for bit.
+    ///
+    /// Generic over the counter of the packet walk that calls it, which it does not use, so
+    /// that each walk (counted and uncounted) has its own copy with a single caller, which the
+    /// compiler inlines whole, lane arrays included, as it would without the counted walk.
     #[inline]
-    fn shading_lanes(
+    #[allow(clippy::extra_unused_type_parameters)]
+    fn shading_lanes<C: WorkCounter>(
         &self,
         packet: &RayPacket,
         hits: &[Option<Hit>; LANES],
@@ -89,7 +94,7 @@ impl<'a> Whitted<'a> {
         samples: &[(Real, Real)],
         tally: &mut Tally<C>,
     ) -> [Color; LANES] {
-        let mut work = LaneWork::default();
+        let mut work = C::Lanes::default();
         self.pixels_2x2_counted(camera, (x, y), active, samples, tally, &mut work)
     }
 
@@ -104,7 +109,7 @@ impl<'a> Whitted<'a> {
         active: LaneMask,
         samples: &[(Real, Real)],
         tally: &mut Tally<C>,
-        work: &mut LaneWork<C::Lanes>,
+        work: &mut C::Lanes,
     ) -> [Color; LANES] {
         // An inactive lane repeats pixel (x, y): a valid ray that is never traced.
         let rays_at = |(dx, dy): (Real, Real)| camera.packet_2x2((x, y), active, dx, dy);
@@ -146,7 +151,7 @@ impl<'a> Whitted<'a> {
         active: LaneMask,
         tally: &mut Tally<C>,
     ) -> [Color; LANES] {
-        self.trace_ray_packet_counted(packet, active, tally, &mut LaneWork::default())
+        self.trace_ray_packet_counted(packet, active, tally, &mut C::Lanes::default())
     }
 
     /// [`Whitted::trace_ray_packet`], adding each lane's work to `work` as
@@ -156,7 +161,7 @@ impl<'a> Whitted<'a> {
         packet: &RayPacket,
         active: LaneMask,
         tally: &mut Tally<C>,
-        work: &mut LaneWork<C::Lanes>,
+        work: &mut C::Lanes,
     ) -> [Color; LANES] {
         OCCLUDERS.with(|cell| match cell.try_borrow_mut() {
             Ok(mut occ) => {
@@ -173,31 +178,25 @@ impl<'a> Whitted<'a> {
         active: LaneMask,
         tally: &mut Tally<C>,
         mut occluders: Option<&mut Vec<u32>>,
-        work: &mut LaneWork<C::Lanes>,
+        work: &mut C::Lanes,
     ) -> [Color; LANES] {
         let w = self.world;
-        let hits = self.accel.nearest_packet_counted(
-            w,
-            packet,
-            &[Real::INFINITY; LANES],
-            active,
-            &mut work.packets,
-        );
+        let hits =
+            self.accel
+                .nearest_packet_counted(w, packet, &[Real::INFINITY; LANES], active, work);
         let mut color = [Color::ZERO; LANES];
         let mut live = [None; LANES];
         for l in 0..LANES {
             if active >> l & 1 == 0 {
                 continue;
             }
-            if C::COUNTS {
-                work.rays[l] += 1;
-            }
+            work.add_rays(l, 1);
             match count_hit(tally, Kind::Primary, hits[l]) {
                 Some(hit) => live[l] = Some(hit),
                 None => color[l] = w.background(),
             }
         }
-        let (shading, points) = self.shading_lanes(packet, &live);
+        let (shading, points) = self.shading_lanes::<C>(packet, &live);
         // A packet that met nothing (sky) has no light to sample.
         let lights = if points.live == 0 {
             &[][..]
@@ -220,9 +219,7 @@ impl<'a> Whitted<'a> {
                     continue;
                 };
                 tally.rays.shadow += 1;
-                if C::COUNTS {
-                    work.rays[l] += 1;
-                }
+                work.add_rays(l, 1);
                 if samples.away >> l & 1 != 0 {
                     skip[l] = sh.convex_prim;
                 }
@@ -236,7 +233,7 @@ impl<'a> Whitted<'a> {
                 // The last occluder, tested against those lanes at once (the packet test gives
                 // each lane the single-ray test's answer).
                 let t_max = Lanes::from_array(samples.t_max);
-                work.packets.intersection_tests(cached);
+                work.intersection_tests(cached);
                 let blocked = w
                     .intersect_packet(slot, &samples.packet, t_max, cached)
                     .mask;
@@ -251,7 +248,7 @@ impl<'a> Whitted<'a> {
                     &samples.t_max,
                     trace,
                     &skip,
-                    &mut work.packets,
+                    work,
                 );
                 for (l, f) in found.iter().enumerate() {
                     if let Some(p) = f {
@@ -281,14 +278,17 @@ impl<'a> Whitted<'a> {
         }
         for l in 0..LANES {
             if let Some(sh) = &shading[l] {
-                let before = (tally.counter.counts(), tally.rays.total());
+                let before = C::COUNTS.then(|| (tally.counter.counts(), tally.rays.total()));
                 color[l] =
                     self.ambient_and_secondary(sh, color[l], 0, tally, occluders.as_deref_mut());
-                if C::COUNTS {
-                    let (after, s) = (tally.counter.counts(), &mut work.single[l]);
-                    s.traversal_steps += after.traversal_steps - before.0.traversal_steps;
-                    s.intersection_tests += after.intersection_tests - before.0.intersection_tests;
-                    work.rays[l] += tally.rays.total() - before.1;
+                if let Some((c0, r0)) = before {
+                    let c1 = tally.counter.counts();
+                    let single = accel::RayCounts {
+                        traversal_steps: c1.traversal_steps - c0.traversal_steps,
+                        intersection_tests: c1.intersection_tests - c0.intersection_tests,
+                    };
+                    work.add_single(l, single);
+                    work.add_rays(l, tally.rays.total() - r0);
                 }
             }
         }
@@ -327,7 +327,7 @@ impl ShadingLanes {
     /// `normalize_or_zero`, `length`, `recip`, `dot` and `Ray::new` spelled out), so the same
     /// samples and shadow rays; the divisions and square roots, a good part of a shadow
     /// packet's cost, run four at once, and the rays go to the accelerator as lanes.
-    #[inline]
+    #[inline(always)]
     fn toward(&self, light: &PointLight) -> LightLanes {
         let zero = Lanes::splat(0.0);
         let lp = light.position.to_array();
