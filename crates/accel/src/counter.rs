@@ -108,10 +108,26 @@ impl LaneCounts {
     }
 }
 
+/// Per lane mask, its lanes as ones: adding a row to the counts is two 128-bit adds.
+const LANE_ONES: [[u64; 4]; 16] = {
+    let mut t = [[0; 4]; 16];
+    let mut m = 0;
+    while m < 16 {
+        let mut l = 0;
+        while l < 4 {
+            t[m][l] = (m as u64 >> l) & 1;
+            l += 1;
+        }
+        m += 1;
+    }
+    t
+};
+
 #[inline(always)]
 fn add_lanes(counts: &mut [u64; 4], lanes: LaneBits) {
-    for (l, c) in counts.iter_mut().enumerate() {
-        *c += u64::from(lanes >> l & 1);
+    let ones = &LANE_ONES[(lanes & 15) as usize];
+    for l in 0..4 {
+        counts[l] += ones[l];
     }
 }
 

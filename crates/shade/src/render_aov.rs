@@ -53,17 +53,25 @@ impl Whitted<'_> {
         for y in rect.y0..rect.y1 {
             for x in rect.x0..rect.x1 {
                 let i = (y - rect.y0) as usize * tw + (x - rect.x0) as usize;
-                let mut p = aovs.get(x - rect.x0, y - rect.y0);
                 let ray = camera.ray_at(x, y, dx, dy);
-                if let Some(hit) = self.accel.nearest(self.world, &ray, Real::INFINITY) {
-                    let s = self.world.surface(&ray, &hit);
-                    let n = s.shading_normal;
-                    p.depth = hit.t as f32;
-                    p.normal = [n.x as f32, n.y as f32, n.z as f32];
-                    p.albedo = albedo(&self.world.materials()[s.material], &s);
-                    p.primitive = hit.prim;
+                // The buffers start as misses.
+                let Some(hit) = self.accel.nearest(self.world, &ray, Real::INFINITY) else {
+                    continue;
+                };
+                let s = self.world.surface(&ray, &hit);
+                let n = s.shading_normal;
+                if let Some(d) = aovs.depth.as_deref_mut() {
+                    d[i] = hit.t as f32;
                 }
-                aovs.put(i, &p);
+                if let Some(b) = aovs.normal.as_deref_mut() {
+                    b[i] = [n.x as f32, n.y as f32, n.z as f32];
+                }
+                if let Some(b) = aovs.albedo.as_deref_mut() {
+                    b[i] = albedo(&self.world.materials()[s.material], &s);
+                }
+                if let Some(b) = aovs.primitive.as_deref_mut() {
+                    b[i] = hit.prim;
+                }
             }
         }
     }
@@ -91,13 +99,22 @@ impl Whitted<'_> {
             }
         });
         let mut tally = Tally::<RayCounts>::default();
-        let mut store = |px: u32, py: u32, (steps, tests, rays): (u64, u64, u64)| {
+        let (mut steps, mut tests, mut rays) = (
+            aovs.steps.as_deref_mut(),
+            aovs.tests.as_deref_mut(),
+            aovs.rays.as_deref_mut(),
+        );
+        let mut store = |px: u32, py: u32, counts: (u64, u64, u64)| {
             let i = (py - y0) as usize * tw + (px - x0) as usize;
-            let mut p = aovs.get(px - x0, py - y0);
-            p.steps = saturated(steps);
-            p.tests = saturated(tests);
-            p.rays = saturated(rays);
-            aovs.put(i, &p);
+            for (buf, c) in [
+                (&mut steps, counts.0),
+                (&mut tests, counts.1),
+                (&mut rays, counts.2),
+            ] {
+                if let Some(b) = buf {
+                    b[i] = saturated(c);
+                }
+            }
         };
         if LANES_ARE_SIMD {
             let (bx0, by0) = (gx + (x0 - gx) / 2 * 2, gy + (y0 - gy) / 2 * 2);
