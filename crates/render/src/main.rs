@@ -22,11 +22,15 @@ mod atomic;
 mod cli;
 mod crop;
 mod frames;
+#[allow(dead_code)]
+mod heatmap;
 mod interrupt;
 mod job;
 mod output;
 mod pipeline;
 mod stats;
+#[allow(dead_code)]
+mod tev;
 
 use accel::{AccelKind, TreeStats};
 use anyhow::{anyhow, Context};

@@ -1,0 +1,191 @@
+//! `--display-server HOST:PORT`: streams the image to the tev viewer (Müller, 2017-; its TCP
+//! protocol in tev's `Ipc.h`/`Ipc.cpp`) while it renders, as pbrt-v4's `--display-server`
+//! does: one *create image* packet (type 4: the name, size and channel names, R, G, B and the
+//! AOV channels), then one *update image* packet per finished tile (type 6, `UpdateImageV3`:
+//! the tile's rectangle and its channels, planar f32 with per-channel offsets and strides).
+//! Packets are framed by a little-endian `u32` holding their whole length, the four bytes
+//! included. The image is left open in tev when the render ends (the connection simply
+//! closes), so it stays on screen to compare with the next one.
+//!
+//! The packets are written by the `tev_client` crate, whose `TevClient::wrap` takes a
+//! `TcpStream` we connect ourselves (with a timeout, and a write timeout so a stalled viewer
+//! cannot hold the render up). A preview never stops a render: when the connection cannot be
+//! made, or a write fails, one warning is returned and nothing more is sent; the render goes
+//! on and writes its files.
+
+use std::net::{TcpStream, ToSocketAddrs};
+use std::sync::Mutex;
+use std::time::Duration;
+use tev_client::{PacketCreateImage, PacketUpdateImage, TevClient};
+
+/// How long to wait for the viewer to accept the connection, per address the host resolves
+/// to.
+pub const CONNECT_TIMEOUT: Duration = Duration::from_secs(2);
+/// How long one packet's write may block before the preview gives up.
+pub const WRITE_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// Checks a `--display-server` value: `HOST:PORT` with a non-empty host (a name, an IPv4
+/// address, or an IPv6 address in brackets) and a port in 1..=65535. Resolving the host is left
+/// to the connection, whose failure is a warning.
+pub fn parse_address(s: &str) -> Result<String, String> {
+    let bad = |why: &str| format!("'{s}': {why} (expected HOST:PORT, e.g. 127.0.0.1:14158)");
+    let (host, port) = s.rsplit_once(':').ok_or_else(|| bad("no ':PORT'"))?;
+    if host.is_empty() {
+        return Err(bad("no host before ':'"));
+    }
+    if host.contains(':') && !(host.starts_with('[') && host.ends_with(']')) {
+        return Err(bad("an IPv6 host goes in brackets"));
+    }
+    if host.chars().any(|c| c.is_whitespace() || c == '\0') {
+        return Err(bad("the host holds a space or control character"));
+    }
+    match port.parse::<u16>() {
+        Ok(p) if p > 0 => Ok(s.to_string()),
+        _ => Err(bad(&format!(
+            "the port '{port}' is not a number in 1..=65535"
+        ))),
+    }
+}
+
+/// A connection to tev, shared by the render's threads; it goes quiet after its first failure.
+#[derive(Debug)]
+pub struct Preview {
+    address: String,
+    client: Mutex<Option<TevClient>>,
+}
+
+/// One image in tev: its name and channels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PreviewImage {
+    pub name: String,
+    pub channels: Vec<String>,
+}
+
+impl Preview {
+    /// Connects to tev at `address` (checked by [`parse_address`]); `Err` holds the warning.
+    pub fn connect(address: &str) -> Result<Preview, String> {
+        let fail = |why: String| format!("display server {address}: {why}; rendering without it");
+        let addrs = address
+            .to_socket_addrs()
+            .map_err(|e| fail(format!("cannot resolve the host ({e})")))?;
+        let mut last = None;
+        for a in addrs {
+            match TcpStream::connect_timeout(&a, CONNECT_TIMEOUT) {
+                Ok(stream) => {
+                    stream
+                        .set_write_timeout(Some(WRITE_TIMEOUT))
+                        .map_err(|e| fail(format!("cannot set a write timeout ({e})")))?;
+                    // Small packets go at once: each tile shows as it is done.
+                    let _ = stream.set_nodelay(true);
+                    return Ok(Preview {
+                        address: address.to_string(),
+                        client: Mutex::new(Some(TevClient::wrap(stream))),
+                    });
+                }
+                Err(e) => last = Some(e),
+            }
+        }
+        Err(fail(match last {
+            Some(e) => format!("cannot connect ({e})"),
+            None => "the host resolves to no address".to_string(),
+        }))
+    }
+
+    /// Whether packets are still being sent (no write has failed).
+    pub fn is_live(&self) -> bool {
+        self.client.lock().map(|c| c.is_some()).unwrap_or(false)
+    }
+
+    /// Runs `send` on the live connection; on its failure drops the connection and returns
+    /// the warning (once: later calls find no connection and return `None`).
+    fn with_client(
+        &self,
+        what: &str,
+        send: impl FnOnce(&mut TevClient) -> std::io::Result<()>,
+    ) -> Option<String> {
+        let mut guard = match self.client.lock() {
+            Ok(g) => g,
+            Err(p) => p.into_inner(),
+        };
+        let client = guard.as_mut()?;
+        match send(client) {
+            Ok(()) => None,
+            Err(e) => {
+                *guard = None;
+                Some(format!(
+                    "display server {}: cannot send {what} ({e}); the render goes on without \
+                     the preview",
+                    self.address
+                ))
+            }
+        }
+    }
+
+    /// Creates `image` in tev, `width` x `height` pixels, black, and shows it.
+    pub fn create(&self, image: &PreviewImage, width: u32, height: u32) -> Option<String> {
+        self.with_client("the image", |c| {
+            c.send(PacketCreateImage {
+                image_name: &image.name,
+                grab_focus: true,
+                width,
+                height,
+                channel_names: &image.channels,
+            })
+        })
+    }
+
+    /// Sends the tile at (`x`, `y`), `w` x `h` pixels, of `image`: `planar` holds each of its
+    /// channels in turn, `w * h` values each, row-major. An empty tile sends nothing.
+    #[allow(clippy::too_many_arguments)]
+    pub fn send_tile(
+        &self,
+        image: &PreviewImage,
+        x: u32,
+        y: u32,
+        w: u32,
+        h: u32,
+        planar: &[f32],
+    ) -> Option<String> {
+        let n = w as usize * h as usize;
+        let k = image.channels.len();
+        if n == 0 || k == 0 {
+            return None;
+        }
+        assert_eq!(
+            planar.len(),
+            n * k,
+            "a tile's values are its channels' pixels"
+        );
+        let offsets: Vec<u64> = (0..k as u64).map(|c| c * n as u64).collect();
+        let strides = vec![1u64; k];
+        self.with_client("a tile", |c| {
+            c.send(PacketUpdateImage {
+                image_name: &image.name,
+                grab_focus: false,
+                channel_names: &image.channels,
+                channel_offsets: &offsets,
+                channel_strides: &strides,
+                x,
+                y,
+                width: w,
+                height: h,
+                data: planar,
+            })
+        })
+    }
+}
+
+/// A name for the image in tev: the output file's name with no NUL (the protocol's strings
+/// end at one).
+pub fn image_name(path: &std::path::Path) -> String {
+    let name = path.to_string_lossy().replace('\0', "");
+    if name.is_empty() {
+        "sahara".to_string()
+    } else {
+        name
+    }
+}
+
+#[cfg(test)]
+#[path = "tev/tests.rs"]
+mod tests;
