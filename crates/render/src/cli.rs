@@ -156,6 +156,9 @@ pub struct Args {
     /// job array's task.
     #[arg(long, value_name = "K", requires = "frames")]
     pub frame: Option<u32>,
+    /// Heatmaps and the tev preview.
+    #[command(flatten)]
+    pub viz: crate::cli_viz::VizArgs,
 }
 
 /// The most frames of a `--frames` sequence.

@@ -20,6 +20,8 @@
 mod assemble;
 mod atomic;
 mod cli;
+#[allow(dead_code)]
+mod cli_viz;
 mod crop;
 mod frames;
 #[allow(dead_code)]
