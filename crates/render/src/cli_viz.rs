@@ -27,7 +27,6 @@ pub struct VizArgs {
 
 /// A `--heatmap` with its file name's frame pattern.
 #[derive(Clone, Debug)]
-#[allow(dead_code)]
 pub struct HeatmapOut {
     pub arg: HeatmapArg,
     pub name: Pattern,

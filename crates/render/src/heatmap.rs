@@ -42,6 +42,52 @@ impl CountKind {
     }
 }
 
+impl CountKind {
+    /// The AOV that records this count.
+    pub fn aov(self) -> shade::Aov {
+        match self {
+            CountKind::Steps => shade::Aov::Steps,
+            CountKind::Tests => shade::Aov::Tests,
+            CountKind::Rays => shade::Aov::Rays,
+        }
+    }
+
+    /// This count's buffer in `aovs`, when recorded.
+    pub fn values(self, aovs: &shade::Aovs) -> Option<&[u32]> {
+        match self {
+            CountKind::Steps => aovs.steps.as_deref(),
+            CountKind::Tests => aovs.tests.as_deref(),
+            CountKind::Rays => aovs.rays.as_deref(),
+        }
+    }
+}
+
+/// Writes the heatmap of `arg`'s count in `aovs` (which must hold it) as PNG into `out`;
+/// returns the scale's top.
+pub fn write(
+    arg: &HeatmapArg,
+    aovs: &shade::Aovs,
+    out: impl std::io::Write,
+) -> anyhow::Result<f64> {
+    let counts = arg
+        .kind
+        .values(aovs)
+        .with_context(|| format!("the {} count was not recorded", arg.kind.name()))?;
+    let values: Vec<f64> = counts.iter().map(|&c| f64::from(c)).collect();
+    let top = scale_top(values.iter().copied(), arg.scale);
+    let fixed = matches!(arg.scale, Scale::Fixed(_));
+    draw(
+        &values,
+        aovs.width(),
+        aovs.height(),
+        top,
+        fixed,
+        arg.kind.name(),
+    )
+    .write_png(out)?;
+    Ok(top)
+}
+
 impl FromStr for CountKind {
     type Err = String;
 
@@ -225,8 +271,6 @@ pub struct Heatmap {
     pub layout: Layout,
     /// Row-major RGB8 of `layout.canvas`.
     pub rgb: Vec<u8>,
-    /// The scale's top.
-    pub top: f64,
 }
 
 /// Draws `values` (row-major, `width` x `height`) in false colour at the canvas's top left,
@@ -304,11 +348,7 @@ pub fn draw(
         s,
         INK,
     );
-    Heatmap {
-        layout: lay,
-        rgb,
-        top,
-    }
+    Heatmap { layout: lay, rgb }
 }
 
 impl Heatmap {
@@ -321,6 +361,7 @@ impl Heatmap {
     }
 
     /// The RGB of the canvas pixel (`x`, `y`).
+    #[cfg(test)]
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 3] {
         let at = (y as usize * self.layout.canvas.0 as usize + x as usize) * 3;
         [self.rgb[at], self.rgb[at + 1], self.rgb[at + 2]]

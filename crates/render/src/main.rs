@@ -20,18 +20,15 @@
 mod assemble;
 mod atomic;
 mod cli;
-#[allow(dead_code)]
 mod cli_viz;
 mod crop;
 mod frames;
-#[allow(dead_code)]
 mod heatmap;
 mod interrupt;
 mod job;
 mod output;
 mod pipeline;
 mod stats;
-#[allow(dead_code)]
 mod tev;
 
 use accel::{AccelKind, TreeStats};
@@ -199,6 +196,10 @@ fn run(args: &Args) -> Result<(), Failure> {
         .map_err(input)?;
     frames::check_names(&output, stats_names.as_ref(), args.frames, frame_list.len())
         .map_err(input)?;
+    let heatmaps = args
+        .viz
+        .check_heatmaps(&args.output, args.frames, frame_list.len())
+        .map_err(input)?;
     if let Err(e) = interrupt::install() {
         if !args.quiet {
             eprintln!("warning: no Ctrl-C handler ({e}): an interrupt ends the process at once");
@@ -288,12 +289,16 @@ fn run(args: &Args) -> Result<(), Failure> {
             )
         });
     }
-    let settings = Settings {
+    let mut settings = Settings {
         max_depth: args.depth,
         ambient: args.ambient,
         spp: args.spp,
         ..Settings::default()
     };
+    // A heatmap's count is recorded whether or not --aov lists it.
+    for k in args.viz.counts_needed() {
+        settings.aovs.insert(k.aov());
+    }
     let tiles = settings.window_tile_count(&window);
     let bar = if !show_progress {
         ProgressBar::hidden()
@@ -311,10 +316,41 @@ fn run(args: &Args) -> Result<(), Failure> {
         spinner: &spinner,
         bar: &bar,
     };
+    let warn_preview = |w: String| {
+        if !args.quiet {
+            spinner.suspend(|| bar.suspend(|| eprintln!("warning: {w}")));
+        }
+    };
+    let stream =
+        args.viz.display_server.as_deref().and_then(|address| {
+            match tev::Preview::connect(address) {
+                Ok(p) => Some(tev::TileStream::new(
+                    p,
+                    (width, height),
+                    frame_list
+                        .iter()
+                        .map(|f| tev::image_name(&output.path(f.index)))
+                        .collect(),
+                    tev::channels(settings.aovs),
+                    &warn_preview,
+                )),
+                Err(w) => {
+                    warn_preview(w);
+                    None
+                }
+            }
+        });
+    let on_tile = |t: &shade::TileDone<'_>| {
+        if let Some(s) = &stream {
+            s.on_tile(t);
+        }
+    };
     let control = Control {
         progress: Some(&progress),
         cancel: Some(interrupt::flag()),
-        on_tile: None,
+        on_tile: stream
+            .as_ref()
+            .map(|_| &on_tile as &(dyn Fn(&shade::TileDone<'_>) + Sync)),
     };
     let job = pipeline::Job {
         width,
@@ -357,8 +393,30 @@ fn run(args: &Args) -> Result<(), Failure> {
             id.as_deref(),
             stats_path.as_deref().zip(doc.as_ref()),
         )?;
+        if let Some(s) = &stream {
+            s.next_frame();
+        }
+        let mut wrote_heatmaps = Vec::new();
+        for h in &heatmaps {
+            let hp = h.name.path(outcome.frame.index);
+            let top = (|| -> anyhow::Result<f64> {
+                let mut f = AtomicFile::create(&hp)?;
+                let top = heatmap::write(&h.arg, &outcome.rendered.aovs, &mut f)?;
+                f.commit()?;
+                Ok(top)
+            })()
+            .with_context(|| format!("{}: cannot write the heatmap", hp.display()))?;
+            wrote_heatmaps.push((hp, h.arg.kind, top));
+        }
         if !args.quiet {
             summary(args, &outcome, (width, height), window, load_s, &path);
+            for (hp, kind, top) in &wrote_heatmaps {
+                eprintln!(
+                    "wrote {} ({} heatmap, scale 0 to {top})",
+                    hp.display(),
+                    kind.name()
+                );
+            }
         }
         Ok(())
     };

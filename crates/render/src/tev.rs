@@ -175,6 +175,126 @@ impl Preview {
     }
 }
 
+/// The channels streamed for a render with the AOVs `set`: R, G, B, then the set's channels
+/// ([`shade::AovSet::channels`]).
+pub fn channels(set: shade::AovSet) -> Vec<String> {
+    ["R", "G", "B"]
+        .into_iter()
+        .chain(set.channels())
+        .map(String::from)
+        .collect()
+}
+
+/// A finished tile's channels, planar in [`channels`]' order: what [`Preview::send_tile`]
+/// takes. tev's pixels are 32-bit floats: a primitive index or count above 2^24 reaches the
+/// preview rounded (the files hold them exactly).
+pub fn planar(tile: &shade::TileDone<'_>) -> Vec<f32> {
+    let n = tile.rgb.len();
+    let a = tile.aovs;
+    let mut v = Vec::with_capacity(n * 3);
+    for c in 0..3 {
+        v.extend(tile.rgb.iter().map(|p| p[c]));
+    }
+    // In the order of shade::Aov::ALL, which AovSet::channels follows.
+    if let Some(d) = &a.depth {
+        v.extend_from_slice(d);
+    }
+    if let Some(nrm) = &a.normal {
+        for c in 0..3 {
+            v.extend(nrm.iter().map(|p| p[c]));
+        }
+    }
+    if let Some(al) = &a.albedo {
+        for c in 0..3 {
+            v.extend(al.iter().map(|p| p[c]));
+        }
+    }
+    for b in [&a.primitive, &a.steps, &a.tests, &a.rays]
+        .into_iter()
+        .flatten()
+    {
+        v.extend(b.iter().map(|&u| u as f32));
+    }
+    v
+}
+
+/// A render's stream to tev: the image of the frame being rendered is created before its
+/// first tile, and each tile is sent as it finishes; the first failure is handed to `warn`
+/// and the rest of the stream is dropped.
+pub struct TileStream<'a> {
+    preview: Preview,
+    size: (u32, u32),
+    /// The image name of each frame, in render order.
+    names: Vec<String>,
+    channels: Vec<String>,
+    /// The frame being rendered, and whether its image exists in tev.
+    state: Mutex<(usize, bool)>,
+    warn: &'a (dyn Fn(String) + Sync),
+}
+
+impl std::fmt::Debug for TileStream<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TileStream")
+            .field("preview", &self.preview)
+            .field("names", &self.names)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'a> TileStream<'a> {
+    /// A stream of `size` images named `names` (one per frame) with `channels`.
+    pub fn new(
+        preview: Preview,
+        size: (u32, u32),
+        names: Vec<String>,
+        channels: Vec<String>,
+        warn: &'a (dyn Fn(String) + Sync),
+    ) -> TileStream<'a> {
+        TileStream {
+            preview,
+            size,
+            names,
+            channels,
+            state: Mutex::new((0, false)),
+            warn,
+        }
+    }
+
+    /// Sends a finished tile (the tile observer of [`shade::Control::on_tile`]).
+    pub fn on_tile(&self, tile: &shade::TileDone<'_>) {
+        let mut state = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        if !self.preview.is_live() {
+            return;
+        }
+        let image = PreviewImage {
+            name: self.names.get(state.0).cloned().unwrap_or_default(),
+            channels: self.channels.clone(),
+        };
+        if !state.1 {
+            state.1 = true;
+            if let Some(w) = self.preview.create(&image, self.size.0, self.size.1) {
+                (self.warn)(w);
+                return;
+            }
+        }
+        drop(state);
+        let r = tile.rect;
+        let values = planar(tile);
+        if let Some(w) = self
+            .preview
+            .send_tile(&image, r.x0, r.y0, r.width(), r.height(), &values)
+        {
+            (self.warn)(w);
+        }
+    }
+
+    /// The frame's tiles are all sent: the next tile is the next frame's.
+    pub fn next_frame(&self) {
+        let mut state = self.state.lock().unwrap_or_else(|e| e.into_inner());
+        *state = (state.0 + 1, false);
+    }
+}
+
 /// A name for the image in tev: the output file's name with no NUL (the protocol's strings
 /// end at one).
 pub fn image_name(path: &std::path::Path) -> String {

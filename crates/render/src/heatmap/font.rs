@@ -170,12 +170,6 @@ fn glyph(c: char) -> Option<[u8; 7]> {
     Some(bits)
 }
 
-/// Whether the font can draw every character of `text` (upper case is drawn as lower case).
-pub fn can_draw(text: &str) -> bool {
-    text.chars()
-        .all(|c| glyph(c.to_ascii_lowercase()).is_some())
-}
-
 /// Width in image pixels of `text` drawn at `scale` (no trailing space column).
 pub fn text_width(text: &str, scale: u32) -> u32 {
     let n = text.chars().count() as u32;
@@ -245,8 +239,9 @@ mod tests {
                 assert_ne!(a, b);
             }
         }
-        assert!(can_draw("steps tests rays bsp kd ships tree balls 0.5"));
-        assert!(!can_draw("é"));
+        let label = "steps tests rays bsp kd ships tree balls 0.5";
+        assert!(label.chars().all(|c| glyph(c).is_some()));
+        assert!(glyph('é').is_none());
     }
 
     #[test]
