@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 mod bench;
 mod exr_pixels;
+mod heatmaps;
 mod precision;
 mod scaling;
 mod scenes;
@@ -37,6 +38,9 @@ enum Command {
     /// Writes an OpenEXR file's windows, channels and sample bits to standard output as one
     /// canonical stream, for `cmp` and `sha256sum` (the render farm's identity checks).
     ExrPixels(exr_pixels::Args),
+    /// Draws the steps and tests heatmaps of ships, tree and balls for bsp and kd side by side
+    /// (one scale per scene and count) into assets/docs/heatmaps.png; `--quick` runs it small.
+    Heatmaps(heatmaps::Args),
     /// Decides the f32 and f64 images of balls pixel by pixel with a double-double oracle and
     /// says what parts them; writes target/precision/precision.{md,json}; `--quick` runs it small.
     Precision(precision::Args),
@@ -49,6 +53,7 @@ fn main() -> anyhow::Result<()> {
         Command::Bench(args) => bench::run(&args),
         Command::Tradeoff(args) => tradeoff::run(&args),
         Command::ExrPixels(args) => exr_pixels::run(&args),
+        Command::Heatmaps(args) => heatmaps::run(&args),
         Command::Precision(args) => precision::run(&args),
     }
 }
