@@ -4,7 +4,8 @@
 //! [--height H] [--camera FROM,AT,UP,FOV] [--light X,Y,Z[,R,G,B]]... [--allow-outside-uris]
 //! [--precision f32|f64] [--spp N] [--depth D] [--ambient K] [--threads N] [--linear-png]
 //! [--stats FILE.json] [--quiet] [--crop X0,X1,Y0,Y1 | --pixel-bounds X0,X1,Y0,Y1 | --tiles N
-//! --tile I] [--frames N --orbit DEGREES [--frame K]]`, and
+//! --tile I] [--frames N --orbit DEGREES [--frame K]] [--heatmap KIND[:MAX]=FILE.png]...
+//! [--display-server HOST:PORT]`, and
 //! `render assemble -o OUT.exr|OUT.png [--stats OUT.json] [--linear-png] TILE.exr...`
 //! ([`assemble`]), which puts the tiles of a frame rendered on several machines back together.
 //!

@@ -190,3 +190,38 @@ fn a_bad_address_exits_2_before_any_work() {
     }
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn each_frame_of_a_sequence_is_its_own_image_in_the_viewer() {
+    let d = scratch("frames");
+    let (addr, server) = server::spawn(None);
+    let pattern = d.join("out_%d.png");
+    let o = render(&[
+        example().to_str().unwrap(),
+        "-o",
+        pattern.to_str().unwrap(),
+        "--width",
+        "48",
+        "--frames",
+        "2",
+        "--orbit",
+        "90",
+        "--display-server",
+        &addr.to_string(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let got = server.join().unwrap().unwrap();
+    assert_eq!(got.packets_of(4), 2);
+    let names: Vec<String> = got.images.iter().map(|i| i.name.clone()).collect();
+    let expected: Vec<String> = (0..2)
+        .map(|k| d.join(format!("out_{k}.png")).to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, expected);
+    for im in &got.images {
+        assert_eq!(im.channels, ["R", "G", "B"]);
+        assert!(im.writes.iter().all(|w| w.iter().all(|&n| n == 1)), "{}", im.name);
+    }
+    // The frames differ: the camera turned.
+    assert_ne!(got.images[0].data, got.images[1].data);
+    std::fs::remove_dir_all(&d).unwrap();
+}
