@@ -63,29 +63,38 @@ impl CountKind {
     }
 }
 
-/// Writes the heatmap of `arg`'s count in `aovs` (which must hold it) as PNG into `out`;
-/// returns the scale's top.
+/// Moves the count buffers of `aovs` that `keep` does not hold into an [`shade::Aovs`] of
+/// their own: the counts recorded for heatmaps alone stay out of the image file.
+pub fn split_off(aovs: &mut shade::Aovs, keep: shade::AovSet) -> shade::Aovs {
+    let mut extra = shade::Aovs::new(shade::AovSet::EMPTY, aovs.width(), aovs.height());
+    for k in CountKind::ALL {
+        if keep.contains(k.aov()) {
+            continue;
+        }
+        match k {
+            CountKind::Steps => extra.steps = aovs.steps.take(),
+            CountKind::Tests => extra.tests = aovs.tests.take(),
+            CountKind::Rays => extra.rays = aovs.rays.take(),
+        }
+    }
+    extra
+}
+
+/// Writes the heatmap of `arg`'s count, found in either of `aovs` (over the same window), as
+/// PNG into `out`; returns the scale's top.
 pub fn write(
     arg: &HeatmapArg,
-    aovs: &shade::Aovs,
+    aovs: [&shade::Aovs; 2],
     out: impl std::io::Write,
 ) -> anyhow::Result<f64> {
-    let counts = arg
-        .kind
-        .values(aovs)
+    let (a, counts) = aovs
+        .into_iter()
+        .find_map(|a| arg.kind.values(a).map(|c| (a, c)))
         .with_context(|| format!("the {} count was not recorded", arg.kind.name()))?;
     let values: Vec<f64> = counts.iter().map(|&c| f64::from(c)).collect();
     let top = scale_top(values.iter().copied(), arg.scale);
     let fixed = matches!(arg.scale, Scale::Fixed(_));
-    draw(
-        &values,
-        aovs.width(),
-        aovs.height(),
-        top,
-        fixed,
-        arg.kind.name(),
-    )
-    .write_png(out)?;
+    draw(&values, a.width(), a.height(), top, fixed, arg.kind.name()).write_png(out)?;
     Ok(top)
 }
 

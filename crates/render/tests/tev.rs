@@ -214,12 +214,20 @@ fn each_frame_of_a_sequence_is_its_own_image_in_the_viewer() {
     assert_eq!(got.packets_of(4), 2);
     let names: Vec<String> = got.images.iter().map(|i| i.name.clone()).collect();
     let expected: Vec<String> = (0..2)
-        .map(|k| d.join(format!("out_{k}.png")).to_string_lossy().into_owned())
+        .map(|k| {
+            d.join(format!("out_{k}.png"))
+                .to_string_lossy()
+                .into_owned()
+        })
         .collect();
     assert_eq!(names, expected);
     for im in &got.images {
         assert_eq!(im.channels, ["R", "G", "B"]);
-        assert!(im.writes.iter().all(|w| w.iter().all(|&n| n == 1)), "{}", im.name);
+        assert!(
+            im.writes.iter().all(|w| w.iter().all(|&n| n == 1)),
+            "{}",
+            im.name
+        );
     }
     // The frames differ: the camera turned.
     assert_ne!(got.images[0].data, got.images[1].data);
