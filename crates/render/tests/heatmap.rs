@@ -111,6 +111,66 @@ fn heatmaps_beside_a_png_show_each_pixel_in_the_colour_map_with_a_bar() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
+/// The UINT channel `name` of the EXR at `p`, and the layer's width.
+fn exr_uint(p: &Path, name: &str) -> Option<(usize, Vec<u32>)> {
+    use exr::prelude::{read_all_flat_layers_from_file, FlatSamples};
+    let img = read_all_flat_layers_from_file(p).unwrap();
+    let layer = &img.layer_data[0];
+    let c = layer
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == name)?;
+    match &c.sample_data {
+        FlatSamples::U32(v) => Some((layer.size.0, v.clone())),
+        _ => panic!("{name} is not UINT"),
+    }
+}
+
+#[test]
+fn each_pixel_is_the_colour_of_its_count_in_the_exr() {
+    let d = scratch("exact");
+    let out = d.join("out.exr");
+    let (steps, rays) = (d.join("steps.png"), d.join("rays.png"));
+    let o = render(&[
+        example().to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "80",
+        "--aov",
+        "steps",
+        "--heatmap",
+        &format!("steps={}", steps.display()),
+        "--heatmap",
+        &format!("rays:3={}", rays.display()),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (w, counts) = exr_uint(&out, "steps").expect("the steps channel");
+    // rays was recorded for its heatmap alone: not in the file.
+    assert!(exr_uint(&out, "rays").is_none());
+    let top = f64::from(*counts.iter().max().unwrap());
+    assert_eq!(reported_top(&stderr(&o), "steps"), top);
+    let map = image::open(&steps).unwrap().to_rgb8();
+    for (i, &c) in counts.iter().enumerate() {
+        let (x, y) = ((i % w) as u32, (i / w) as u32);
+        assert_eq!(
+            map.get_pixel(x, y).0,
+            viridis(f64::from(c) / top),
+            "pixel {x},{y}"
+        );
+    }
+    // rays:3: a pixel of 3 rays or more takes the top colour (the primary ray, shadow rays to
+    // two lights and reflections: some reach it, some do not).
+    let r = image::open(&rays).unwrap().to_rgb8();
+    let at_top = (0..60)
+        .flat_map(|y| (0..80).map(move |x| (x, y)))
+        .filter(|&(x, y)| r.get_pixel(x, y).0 == viridis(1.0))
+        .count();
+    assert!(at_top > 0 && at_top < 80 * 60, "{at_top}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
 #[test]
 fn bad_heatmap_values_exit_2_and_write_nothing() {
     let d = scratch("bad");

@@ -64,6 +64,8 @@ fn every_pixel_of_every_channel_reaches_the_viewer_as_written() {
         out.to_str().unwrap(),
         "--width",
         "100",
+        "--aov",
+        "depth,steps,primitive",
         "--heatmap",
         &format!("steps={}", heat.display()),
         "--display-server",
@@ -79,7 +81,7 @@ fn every_pixel_of_every_channel_reaches_the_viewer_as_written() {
     assert_eq!(im.name, out.to_string_lossy());
     assert_eq!((im.width, im.height), (100, 75));
     assert!(im.grab_focus);
-    assert_eq!(im.channels, ["R", "G", "B", "steps"]);
+    assert_eq!(im.channels, ["R", "G", "B", "Z", "primitive", "steps"]);
     for (c, writes) in im.writes.iter().enumerate() {
         assert!(
             writes.iter().all(|&n| n == 1),
@@ -95,14 +97,11 @@ fn every_pixel_of_every_channel_reaches_the_viewer_as_written() {
         let sent: Vec<u32> = im.data[c].iter().map(|v| v.to_bits()).collect();
         assert!(sent == *bits, "channel {name} differs from the file");
     }
-    for name in ["R", "G", "B"] {
-        assert!(
-            file.iter().any(|(n, _)| n == name),
-            "{name} not in the file"
-        );
-    }
+    let mut names: Vec<&str> = file.iter().map(|(n, _)| n.as_str()).collect();
+    names.sort_unstable();
+    assert_eq!(names, ["B", "G", "R", "Z", "primitive", "steps"]);
     // The steps channel: whole numbers, their largest the heatmap's top.
-    let steps = &im.data[3];
+    let steps = &im.data[5];
     assert!(steps.iter().all(|v| v.fract() == 0.0 && *v >= 0.0));
     let top = steps.iter().copied().fold(0.0f32, f32::max);
     assert!(top > 0.0);
