@@ -281,8 +281,17 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let (pw, ph) = (counts[0][0].width, counts[0][0].height);
     let gap = pad;
-    let group_w = |maps: &[draw::Heatmap]| pw + gap + maps[1].layout.canvas.0;
-    let groups_w: u32 = panels[0].iter().map(|m| group_w(m)).sum::<u32>() + 2 * gap;
+    // Each count's column as wide as its widest row (bars' labels differ in width).
+    let col_w: Vec<u32> = (0..COUNTS.len())
+        .map(|k| {
+            panels
+                .iter()
+                .map(|p| pw + gap + p[k][1].layout.canvas.0)
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let groups_w: u32 = col_w.iter().sum::<u32>() + 2 * gap;
     let row_h = |s: usize| {
         panels[s]
             .iter()
@@ -296,22 +305,22 @@ pub fn run(args: &Args) -> Result<()> {
     let fig_w = label_w + groups_w;
     let mut fig = Canvas::new(fig_w, height);
     let mut x = label_w;
-    for (k, maps) in panels[0].iter().enumerate() {
+    for (k, count) in COUNTS.iter().enumerate() {
         for (a, accel) in ACCELS.iter().enumerate() {
             let px = x + a as u32 * (pw + gap);
-            fig.text(px, pad, &format!("{} {accel}", COUNTS[k]), text_scale);
+            fig.text(px, pad, &format!("{count} {accel}"), text_scale);
         }
-        x += group_w(maps) + gap;
+        x += col_w[k] + gap;
     }
     let mut y = header_h;
     for (s, per_count) in panels.iter().enumerate() {
         fig.text(pad, y + ph / 2 - th / 2, scenes[s].0, text_scale);
         let mut x = label_w;
-        for maps in per_count {
+        for (k, maps) in per_count.iter().enumerate() {
             fig.blit(&maps[0], pw, ph, x, y);
             let (cw, ch) = maps[1].layout.canvas;
             fig.blit(&maps[1], cw, ch, x + pw + gap, y);
-            x += group_w(maps) + gap;
+            x += col_w[k] + gap;
         }
         y += row_h(s) + gap;
     }

@@ -87,7 +87,8 @@ pub fn layout(width: u32, height: u32, longest_label: u32) -> Layout {
     let text_h = font::text_height(scale);
     let bar_w = 12 * scale;
     let bar_x = width + 2 * m;
-    let bar_top = m + text_h + m;
+    // Below the title, with room for half the top label above the bar.
+    let bar_top = m + text_h + m + text_h / 2;
     // Room for at least a bar of 12 text lines: labels 3/4 of a tick step apart stay clear.
     let min_h = bar_top + 12 * text_h + text_h / 2 + m;
     let canvas_h = height.max(min_h);
