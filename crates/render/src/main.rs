@@ -5,7 +5,8 @@
 //! [--precision f32|f64] [--spp N] [--depth D] [--ambient K] [--threads N] [--linear-png]
 //! [--exposure EV]
 //! [--stats FILE.json] [--aov LIST] [--quiet] [--crop X0,X1,Y0,Y1 | --pixel-bounds
-//! X0,X1,Y0,Y1 | --tiles N --tile I] [--frames N --orbit DEGREES [--frame K]]`, and
+//! X0,X1,Y0,Y1 | --tiles N --tile I] [--frames N --orbit DEGREES [--frame K]]
+//! [--heatmap KIND[:MAX]=FILE.png]... [--display-server HOST:PORT]`, and
 //! `render assemble -o OUT.exr|OUT.png [--stats OUT.json] [--linear-png] TILE.exr...`
 //! ([`assemble`]), which puts the tiles of a frame rendered on several machines back together.
 //!
@@ -21,15 +22,18 @@
 mod assemble;
 mod atomic;
 mod cli;
+mod cli_viz;
 mod crop;
 mod exposure;
 mod exr_aov;
 mod frames;
+mod heatmap;
 mod interrupt;
 mod job;
 mod output;
 mod pipeline;
 mod stats;
+mod tev;
 
 use accel::{AccelKind, TreeStats};
 use anyhow::{anyhow, Context};
@@ -202,6 +206,10 @@ fn run(args: &Args) -> Result<(), Failure> {
         .map_err(input)?;
     frames::check_names(&output, stats_names.as_ref(), args.frames, frame_list.len())
         .map_err(input)?;
+    let heatmaps = args
+        .viz
+        .check_heatmaps(&args.output, args.frames, frame_list.len())
+        .map_err(input)?;
     if let Err(e) = interrupt::install() {
         if !args.quiet {
             eprintln!("warning: no Ctrl-C handler ({e}): an interrupt ends the process at once");
@@ -288,13 +296,17 @@ fn run(args: &Args) -> Result<(), Failure> {
             )
         });
     }
-    let settings = Settings {
+    let mut settings = Settings {
         max_depth: args.depth,
         ambient: args.ambient,
         spp: args.spp,
         aovs: args.aov.unwrap_or_default(),
         ..Settings::default()
     };
+    // A heatmap's count is recorded whether or not --aov lists it.
+    for k in args.viz.counts_needed() {
+        settings.aovs.insert(k.aov());
+    }
     let tiles = settings.window_tile_count(&window);
     let bar = if !show_progress {
         ProgressBar::hidden()
@@ -312,10 +324,41 @@ fn run(args: &Args) -> Result<(), Failure> {
         spinner: &spinner,
         bar: &bar,
     };
+    let warn_preview = |w: String| {
+        if !args.quiet {
+            spinner.suspend(|| bar.suspend(|| eprintln!("warning: {w}")));
+        }
+    };
+    let stream =
+        args.viz.display_server.as_deref().and_then(|address| {
+            match tev::Preview::connect(address) {
+                Ok(p) => Some(tev::TileStream::new(
+                    p,
+                    (width, height),
+                    frame_list
+                        .iter()
+                        .map(|f| tev::image_name(&output.path(f.index)))
+                        .collect(),
+                    tev::channels(settings.aovs),
+                    &warn_preview,
+                )),
+                Err(w) => {
+                    warn_preview(w);
+                    None
+                }
+            }
+        });
+    let on_tile = |t: &shade::TileDone<'_>| {
+        if let Some(s) = &stream {
+            s.on_tile(t);
+        }
+    };
     let control = Control {
         progress: Some(&progress),
         cancel: Some(interrupt::flag()),
-        on_tile: None,
+        on_tile: stream
+            .as_ref()
+            .map(|_| &on_tile as &(dyn Fn(&shade::TileDone<'_>) + Sync)),
     };
     let job = pipeline::Job {
         width,
@@ -332,7 +375,7 @@ fn run(args: &Args) -> Result<(), Failure> {
         window,
     };
     let mut warned_headlight = false;
-    let mut each = |outcome: Outcome| -> anyhow::Result<()> {
+    let mut each = |mut outcome: Outcome| -> anyhow::Result<()> {
         bar.finish_and_clear();
         spinner.finish_and_clear();
         if outcome.added_headlight && !args.quiet && !warned_headlight {
@@ -350,6 +393,9 @@ fn run(args: &Args) -> Result<(), Failure> {
         let id = (format == Format::Exr)
             .then(|| identity(args, scene_digest, outcome.frame, (width, height)));
         let exposed = exposure::exposed(&outcome.rendered.film, args.exposure);
+        // The counts recorded for heatmaps alone stay out of the image file.
+        let heatmap_only =
+            heatmap::split_off(&mut outcome.rendered.aovs, args.aov.unwrap_or_default());
         write_outputs(
             &path,
             (
@@ -362,8 +408,30 @@ fn run(args: &Args) -> Result<(), Failure> {
             id.as_deref(),
             stats_path.as_deref().zip(doc.as_ref()),
         )?;
+        if let Some(s) = &stream {
+            s.next_frame();
+        }
+        let mut wrote_heatmaps = Vec::new();
+        for h in &heatmaps {
+            let hp = h.name.path(outcome.frame.index);
+            let top = (|| -> anyhow::Result<f64> {
+                let mut f = AtomicFile::create(&hp)?;
+                let top = heatmap::write(&h.arg, [&outcome.rendered.aovs, &heatmap_only], &mut f)?;
+                f.commit()?;
+                Ok(top)
+            })()
+            .with_context(|| format!("{}: cannot write the heatmap", hp.display()))?;
+            wrote_heatmaps.push((hp, h.arg.kind, top));
+        }
         if !args.quiet {
             summary(args, &outcome, (width, height), window, load_s, &path);
+            for (hp, kind, top) in &wrote_heatmaps {
+                eprintln!(
+                    "wrote {} ({} heatmap, scale 0 to {top})",
+                    hp.display(),
+                    kind.name()
+                );
+            }
         }
         Ok(())
     };
