@@ -570,8 +570,9 @@ pub fn run(args: &AssembleArgs) -> Result<(), Failure> {
         let items: Vec<String> = gaps.iter().map(|w| format!("pixels {w}")).collect();
         return Err(input(listed(
             &format!(
-                "the tiles do not cover the {width}x{height} image; missing ({} ranges)",
-                gaps.len()
+                "the tiles do not cover the {width}x{height} image; missing ({} range{})",
+                gaps.len(),
+                if gaps.len() == 1 { "" } else { "s" }
             ),
             &items,
         )));

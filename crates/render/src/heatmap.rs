@@ -162,6 +162,7 @@ pub fn parse_heatmap(s: &str) -> Result<HeatmapArg, String> {
     };
     Ok(HeatmapArg { kind, scale, path })
 }
+
 /// The scale's top for `values`: the fixed value, else their largest (1 when all are 0, so
 /// that 0 maps to the bottom colour).
 pub fn scale_top(values: impl IntoIterator<Item = f64>, scale: Scale) -> f64 {

@@ -332,16 +332,19 @@ fn run(args: &Args) -> Result<(), Failure> {
     let stream =
         args.viz.display_server.as_deref().and_then(|address| {
             match tev::Preview::connect(address) {
-                Ok(p) => Some(tev::TileStream::new(
-                    p,
-                    (width, height),
-                    frame_list
-                        .iter()
-                        .map(|f| tev::image_name(&output.path(f.index)))
-                        .collect(),
-                    tev::channels(settings.aovs),
-                    &warn_preview,
-                )),
+                Ok(p) => Some(
+                    tev::TileStream::new(
+                        p,
+                        (width, height),
+                        frame_list
+                            .iter()
+                            .map(|f| tev::image_name(&output.path(f.index)))
+                            .collect(),
+                        tev::channels(settings.aovs),
+                        &warn_preview,
+                    )
+                    .with_rgb_scale(exposure::factor(args.exposure)),
+                ),
                 Err(w) => {
                     warn_preview(w);
                     None

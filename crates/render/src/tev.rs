@@ -227,6 +227,8 @@ pub struct TileStream<'a> {
     /// The image name of each frame, in render order.
     names: Vec<String>,
     channels: Vec<String>,
+    /// `--exposure`'s factor on R, G and B, so tev shows the pixels the files get.
+    rgb_scale: f32,
     /// The frame being rendered, and whether its image exists in tev.
     state: Mutex<(usize, bool)>,
     warn: &'a (dyn Fn(String) + Sync),
@@ -255,9 +257,17 @@ impl<'a> TileStream<'a> {
             size,
             names,
             channels,
+            rgb_scale: 1.0,
             state: Mutex::new((0, false)),
             warn,
         }
+    }
+
+    /// The stream with R, G and B scaled by `factor` (`--exposure`'s `2^EV`), as the written
+    /// image is.
+    pub fn with_rgb_scale(mut self, factor: f32) -> TileStream<'a> {
+        self.rgb_scale = factor;
+        self
     }
 
     /// Sends a finished tile (the tile observer of [`shade::Control::on_tile`]).
@@ -279,7 +289,12 @@ impl<'a> TileStream<'a> {
         }
         drop(state);
         let r = tile.rect;
-        let values = planar(tile);
+        let mut values = planar(tile);
+        if self.rgb_scale != 1.0 {
+            for v in &mut values[..3 * tile.rgb.len()] {
+                *v *= self.rgb_scale;
+            }
+        }
         if let Some(w) = self
             .preview
             .send_tile(&image, r.x0, r.y0, r.width(), r.height(), &values)

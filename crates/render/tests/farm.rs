@@ -480,7 +480,7 @@ fn assemble_refuses_gaps_overlaps_and_foreign_files() {
     check(
         &tiles[..1],
         &[],
-        "missing (1 ranges): pixels x 0..57, y 22..43",
+        "missing (1 range): pixels x 0..57, y 22..43",
     );
     // An overlap, named by both files and the shared pixels.
     let crop = d.join("crop.exr");

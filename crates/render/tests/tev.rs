@@ -114,6 +114,38 @@ fn every_pixel_of_every_channel_reaches_the_viewer_as_written() {
 }
 
 #[test]
+fn the_viewer_gets_the_exposed_pixels_the_file_gets() {
+    let d = scratch("exposed");
+    let (addr, server) = server::spawn(None);
+    let out = d.join("out.exr");
+    let o = render(&[
+        example().to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "40",
+        "--exposure",
+        "1.5",
+        "--display-server",
+        &addr.to_string(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let got = server.join().unwrap().expect("well-framed packets");
+    let im = &got.images[0];
+    assert_eq!(im.channels, ["R", "G", "B"]);
+    let (_, _, file) = exr_channels(&out);
+    for (name, bits) in &file {
+        let c = im.channels.iter().position(|n| n == name).unwrap();
+        let sent: Vec<u32> = im.data[c].iter().map(|v| v.to_bits()).collect();
+        assert!(
+            sent == *bits,
+            "channel {name} differs from the exposed file"
+        );
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
 fn a_refused_connection_warns_once_and_the_files_are_written() {
     let d = scratch("refused");
     let addr = {

@@ -96,6 +96,8 @@ const WARN_TEXTURES: &str = "textures other than the base colour (metallic-rough
                              occlusion, emission, specular, transmission) are not sampled";
 const WARN_NO_TEXCOORDS: &str =
     "primitives with a textured material but without its TEXCOORD set use the constant colour";
+const WARN_DRACO_ATTRIBUTES: &str = "Draco-compressed primitives: vertex colours and texture \
+                                     coordinates are not decoded (the constant colour is used)";
 const WARN_EMISSION: &str = "emission of materials ignored";
 const WARN_ALPHA: &str = "transparency (alpha modes) of materials ignored";
 const WARN_SPOT_CONE: &str =

@@ -146,3 +146,31 @@ fn damaged_draco_stream_is_an_error_naming_mesh_and_primitive() {
     }
     assert!(refused > 0, "no damaged stream was refused");
 }
+
+#[test]
+fn draco_colours_are_dropped_with_a_warning_not_read_as_zeros() {
+    let Some((_, mut json, bin, _)) = the_box() else {
+        return;
+    };
+    // A COLOR_0 accessor without a buffer view, its values in the Draco stream (attribute 1 is
+    // the box's normal there, so decoding it as a colour would give garbage, not zeros).
+    let prim = json["meshes"][0]["primitives"][0].clone();
+    let position = prim["attributes"]["POSITION"].as_u64().unwrap() as usize;
+    let count = json["accessors"][position]["count"].clone();
+    let accessors = json["accessors"].as_array_mut().unwrap();
+    accessors.push(json!({"componentType": 5126, "count": count, "type": "VEC3"}));
+    let color = accessors.len() - 1;
+    let p = &mut json["meshes"][0]["primitives"][0];
+    p["attributes"]["COLOR_0"] = json!(color);
+    p["extensions"]["KHR_draco_mesh_compression"]["attributes"]["COLOR_0"] = json!(1);
+    let s = parse(&join(&json, &bin)).unwrap();
+    assert_eq!(s.triangle_count(), 12);
+    assert!(s.meshes.iter().all(|m| m.colors.is_none()));
+    assert!(
+        s.warnings
+            .iter()
+            .any(|w| w.contains("Draco") && w.contains("colours")),
+        "{:?}",
+        s.warnings
+    );
+}

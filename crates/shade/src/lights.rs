@@ -7,8 +7,8 @@
 //! - **Whitted** ([`scene::Falloff::Whitted`], every NFF light): the light's intensity
 //!   ([`light_intensity`]: the colour, white without one, times `1/sqrt(n)` over the scene's
 //!   `n` Whitted lights) arrives undiminished, and adds `I (Kd C (n·L) + Ks max(0, R·L)^shine)`,
-//!   the peers' term (see `whitted.rs`). A Whitted point light takes exactly the code path it
-//!   always had, so the SPD images and ray counts do not move.
+//!   the peers' term (see `whitted.rs`). A Whitted point light takes this path alone (no
+//!   falloff, no cone), so the SPD images and ray counts are those of the paper's model.
 //! - **Photometric** ([`scene::Falloff::Photometric`], glTF lights): the irradiance at the
 //!   point is `E = I cos(theta) / d²` for point and spot lights (`I` = colour × intensity in
 //!   candela), times the spot's cone factor and the range window, and `E = I cos(theta)` for

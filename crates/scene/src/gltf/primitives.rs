@@ -5,8 +5,8 @@
 //! their stream.
 
 use super::{
-    Loader, WARN_NOT_TRIANGLES, WARN_NO_POSITIONS, WARN_NO_TEXCOORDS, WARN_SKINS,
-    WARN_TRAILING_INDICES,
+    Loader, WARN_DRACO_ATTRIBUTES, WARN_NOT_TRIANGLES, WARN_NO_POSITIONS, WARN_NO_TEXCOORDS,
+    WARN_SKINS, WARN_TRAILING_INDICES,
 };
 use crate::meshes::Extra;
 use crate::LoadError;
@@ -155,11 +155,23 @@ impl<'a> Loader<'a> {
                 .collect::<Vec<Vec3>>()
         });
         let material = self.material(prim.material());
+        let texture = self.scene.materials[material as usize].texture;
+        if draco.is_some() {
+            // The stream holds them, but only positions, normals and faces are decoded: the
+            // accessors have no buffer view to read instead.
+            let wanted = prim.get(&Semantic::Colors(0)).is_some()
+                || texture.is_some_and(|t| prim.get(&Semantic::TexCoords(t.tex_coord)).is_some());
+            if wanted {
+                self.warn(WARN_DRACO_ATTRIBUTES);
+            }
+            self.sink.add(material, &out, normals.as_deref(), &tris);
+            return Ok(());
+        }
         let colors = match prim.get(&Semantic::Colors(0)) {
             Some(ca) => Some(self.colors(&ca, &context, nv)?),
             None => None,
         };
-        let uvs = match self.scene.materials[material as usize].texture {
+        let uvs = match texture {
             Some(t) => match prim.get(&Semantic::TexCoords(t.tex_coord)) {
                 Some(ta) => Some(self.tex_coords(&ta, &context, t.tex_coord, nv)?),
                 None => {
