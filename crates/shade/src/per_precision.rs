@@ -12,6 +12,7 @@ use super::{acc, geo, Marker};
 mod camera;
 mod lights;
 mod precision_impl;
+mod primary_aov;
 mod render;
 mod render_aov;
 mod whitted;

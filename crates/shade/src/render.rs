@@ -182,6 +182,7 @@ fn render_with<C: WorkCounter + Send>(
                 // lose to single rays: with f64 lanes as arrays, tree rendered in 0.80 s
                 // against 0.55 s ray by ray.
                 let (bx0, by0) = (gx + (x0 - gx) / 2 * 2, gy + (y0 - gy) / 2 * 2);
+                let surface = settings.aovs.has_surface();
                 for y in (by0..y1).step_by(2) {
                     for x in (bx0..x1).step_by(2) {
                         let inside = |l: u32| {
@@ -191,6 +192,25 @@ fn render_with<C: WorkCounter + Send>(
                         let active = (0..LANES as u32)
                             .filter(|&l| inside(l))
                             .fold(0, |m, l| m | 1 << l);
+                        if surface {
+                            // The surface AOVs from the packet's own primary hits.
+                            let mut work = C::Lanes::default();
+                            let (c, s) = tracer.pixels_2x2_surfaces(
+                                camera,
+                                (x, y),
+                                active,
+                                &samples,
+                                &mut tally,
+                                &mut work,
+                            );
+                            for l in (0..LANES as u32).filter(|&l| inside(l)) {
+                                let (px, py) = (x + l % 2 - x0, y + l / 2 - y0);
+                                let i = py as usize * tw + px as usize;
+                                buf[i] = c[l as usize];
+                                s.store(l as usize, &mut aovs, i);
+                            }
+                            continue;
+                        }
                         let c = tracer.pixels_2x2(camera, (x, y), active, &samples, &mut tally);
                         for l in (0..LANES as u32).filter(|&l| inside(l)) {
                             let (px, py) = (x + l % 2 - x0, y + l / 2 - y0);
@@ -206,7 +226,8 @@ fn render_with<C: WorkCounter + Send>(
                     }
                 }
             }
-            if settings.aovs.has_surface() {
+            if (C::COUNTS || !LANES_ARE_SIMD) && settings.aovs.has_surface() {
+                // Traced ray by ray: the surface AOVs from a trace of each first primary ray.
                 tracer.surface_aovs(camera, &rect, samples[0], &mut aovs);
             }
             {

@@ -40,9 +40,9 @@ fn saturated(v: u64) -> u32 {
 impl Whitted<'_> {
     /// Fills the surface AOVs (depth, normal, albedo, primitive) of `aovs`, the buffers of the
     /// pixels of `rect` (image coordinates), from the primary ray through `offset` of each
-    /// pixel (the first sample's): its nearest hit (the render's: a packet lane's answer is
-    /// the single ray's), the distance to it, the shading normal facing the ray, the albedo
-    /// and the primitive.
+    /// pixel (the first sample's): its nearest hit, the distance to it, the shading normal
+    /// facing the ray, the albedo and the primitive. For the render that traces ray by ray;
+    /// the packet path takes them from its own hits (`primary_aov.rs`), the same values.
     pub(super) fn surface_aovs(
         &self,
         camera: &Camera,
@@ -100,13 +100,12 @@ impl Whitted<'_> {
             }
         });
         let mut tally = Tally::<RayCounts>::default();
-        let (mut steps, mut tests, mut rays) = (
-            aovs.steps.as_deref_mut(),
-            aovs.tests.as_deref_mut(),
-            aovs.rays.as_deref_mut(),
-        );
-        let mut store = |px: u32, py: u32, counts: (u64, u64, u64)| {
-            let i = (py - y0) as usize * tw + (px - x0) as usize;
+        // The count buffers, apart from the surface ones (`surfaces`) while the tile fills them.
+        let (mut steps, mut tests, mut rays) =
+            (aovs.steps.take(), aovs.tests.take(), aovs.rays.take());
+        let surfaces = &mut *aovs;
+        let surface = surfaces.set().has_surface();
+        let mut store = |i: usize, counts: (u64, u64, u64)| {
             for (buf, c) in [
                 (&mut steps, counts.0),
                 (&mut tests, counts.1),
@@ -130,19 +129,36 @@ impl Whitted<'_> {
                         .filter(|&l| inside(l))
                         .fold(0, |m, l| m | 1 << l);
                     let mut work = LaneWork::default();
-                    let c = self.pixels_2x2_counted(
-                        camera,
-                        (x, y),
-                        active,
-                        samples,
-                        &mut tally,
-                        &mut work,
-                    );
+                    let (c, s) = if surface {
+                        let (c, s) = self.pixels_2x2_surfaces(
+                            camera,
+                            (x, y),
+                            active,
+                            samples,
+                            &mut tally,
+                            &mut work,
+                        );
+                        (c, Some(s))
+                    } else {
+                        let c = self.pixels_2x2_counted(
+                            camera,
+                            (x, y),
+                            active,
+                            samples,
+                            &mut tally,
+                            &mut work,
+                        );
+                        (c, None)
+                    };
                     packet_work += work.packets.total();
                     for l in (0..LANES as u32).filter(|&l| inside(l)) {
                         let (px, py) = (x + l % 2, y + l / 2);
-                        buf[(py - y0) as usize * tw + (px - x0) as usize] = c[l as usize];
-                        store(px, py, work.lane(l as usize));
+                        let i = (py - y0) as usize * tw + (px - x0) as usize;
+                        buf[i] = c[l as usize];
+                        store(i, work.lane(l as usize));
+                        if let Some(s) = &s {
+                            s.store(l as usize, surfaces, i);
+                        }
                     }
                 }
             }
@@ -155,8 +171,7 @@ impl Whitted<'_> {
                         self.pixel(camera, x, y, samples, &mut tally);
                     let c = tally.counter;
                     store(
-                        x,
-                        y,
+                        (y - y0) as usize * tw + (x - x0) as usize,
                         (
                             c.traversal_steps - c0.traversal_steps,
                             c.intersection_tests - c0.intersection_tests,
@@ -166,6 +181,7 @@ impl Whitted<'_> {
                 }
             }
         }
+        (aovs.steps, aovs.tests, aovs.rays) = (steps, tests, rays);
         tally.stats()
     }
 }

@@ -7,6 +7,7 @@ use super::geo::{
     lane_vec3s, offset_ray_origin_lanes, vec3_lanes, Hit, Lanes, Ray, RayPacket, Real, Vec3,
 };
 use super::lights::Light;
+use super::primary_aov::{NoSurfaces, PrimarySink};
 use super::whitted::{
     count_hit, Kind, Shading, AWAY_FROM_PLANE, NO_OCCLUDER, OCCLUDERS, SHADOW_SHORTEN,
 };
@@ -20,12 +21,13 @@ impl<'a> Whitted<'a> {
     /// triangles ([`super::World::surface_lanes`], [`offset_ray_origin_lanes`]): the same
     /// frames, bit for bit.
     ///
-    /// Generic over the counter of the packet walk that calls it, which it does not use, so
-    /// that each walk (counted and uncounted) has its own copy with a single caller, which the
-    /// compiler inlines whole, lane arrays included, as it would without the counted walk.
+    /// Generic over the counter of the packet walk that calls it and over its sink of primary
+    /// hits, which it does not use, so that each walk (counted or not, recording the surface
+    /// AOVs or not) has its own copy with a single caller, which the compiler inlines whole,
+    /// lane arrays included, as it would without the other walks.
     #[inline]
     #[allow(clippy::extra_unused_type_parameters)]
-    fn shading_lanes<C: WorkCounter>(
+    fn shading_lanes<C: WorkCounter, S: PrimarySink>(
         &self,
         packet: &RayPacket,
         hits: &[Option<Hit>; LANES],
@@ -112,14 +114,43 @@ impl<'a> Whitted<'a> {
         tally: &mut Tally<C>,
         work: &mut C::Lanes,
     ) -> [Color; LANES] {
+        self.pixels_2x2_with(
+            camera,
+            (x, y),
+            active,
+            samples,
+            tally,
+            work,
+            &mut NoSurfaces,
+        )
+    }
+
+    /// [`Whitted::pixels_2x2_counted`], handing the first sample's primary hits to `first`.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn pixels_2x2_with<C: WorkCounter, S: PrimarySink>(
+        &self,
+        camera: &Camera,
+        (x, y): (u32, u32),
+        active: LaneMask,
+        samples: &[(Real, Real)],
+        tally: &mut Tally<C>,
+        work: &mut C::Lanes,
+        first: &mut S,
+    ) -> [Color; LANES] {
         // An inactive lane repeats pixel (x, y): a valid ray that is never traced.
         let rays_at = |(dx, dy): (Real, Real)| camera.packet_2x2((x, y), active, dx, dy);
         if let [offset] = samples {
-            return self.trace_ray_packet_counted(&rays_at(*offset), active, tally, work);
+            return self.trace_ray_packet_with(&rays_at(*offset), active, tally, work, first);
         }
         let mut sum = [Color::ZERO; LANES];
-        for &offset in samples {
-            let c = self.trace_ray_packet_counted(&rays_at(offset), active, tally, work);
+        for (k, &offset) in samples.iter().enumerate() {
+            let packet = rays_at(offset);
+            let c = if k == 0 {
+                self.trace_ray_packet_with(&packet, active, tally, work, first)
+            } else {
+                self.trace_ray_packet_counted(&packet, active, tally, work)
+            };
             for l in 0..LANES {
                 sum[l] += c[l];
             }
@@ -164,22 +195,36 @@ impl<'a> Whitted<'a> {
         tally: &mut Tally<C>,
         work: &mut C::Lanes,
     ) -> [Color; LANES] {
+        self.trace_ray_packet_with(packet, active, tally, work, &mut NoSurfaces)
+    }
+
+    /// [`Whitted::trace_ray_packet_counted`], handing the lanes' primary hits to `surfaces`.
+    #[inline]
+    fn trace_ray_packet_with<C: WorkCounter, S: PrimarySink>(
+        &self,
+        packet: &RayPacket,
+        active: LaneMask,
+        tally: &mut Tally<C>,
+        work: &mut C::Lanes,
+        surfaces: &mut S,
+    ) -> [Color; LANES] {
         OCCLUDERS.with(|cell| match cell.try_borrow_mut() {
             Ok(mut occ) => {
                 occ.prepare(self.world, self.max_depth);
-                self.radiance_packet(packet, active, tally, Some(&mut occ.prims), work)
+                self.radiance_packet(packet, active, tally, Some(&mut occ.prims), work, surfaces)
             }
-            Err(_) => self.radiance_packet(packet, active, tally, None, work),
+            Err(_) => self.radiance_packet(packet, active, tally, None, work, surfaces),
         })
     }
 
-    fn radiance_packet<C: WorkCounter>(
+    fn radiance_packet<C: WorkCounter, S: PrimarySink>(
         &self,
         packet: &RayPacket,
         active: LaneMask,
         tally: &mut Tally<C>,
         mut occluders: Option<&mut Vec<u32>>,
         work: &mut C::Lanes,
+        surfaces: &mut S,
     ) -> [Color; LANES] {
         let w = self.world;
         let hits =
@@ -197,7 +242,14 @@ impl<'a> Whitted<'a> {
                 None => color[l] = w.background(),
             }
         }
-        let (shading, points) = self.shading_lanes::<C>(packet, &live);
+        let (shading, points) = self.shading_lanes::<C, S>(packet, &live);
+        if S::RECORDS {
+            for l in 0..LANES {
+                if let (Some(sh), Some(hit)) = (&shading[l], live[l]) {
+                    surfaces.record(l, hit.t, sh);
+                }
+            }
+        }
         // A packet that met nothing (sky) has no light to sample.
         let lights = if points.live == 0 {
             &[][..]
