@@ -3,28 +3,13 @@
 //! before any work and write nothing.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn example() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/example.nff")
-}
+mod common;
+
+use common::{example, render, stderr};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sahara-heatmap-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn render(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_render"))
-        .args(args)
-        .output()
-        .expect("run render")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    common::scratch("heatmap", name)
 }
 
 fn viridis(t: f64) -> [u8; 3] {

@@ -7,28 +7,17 @@ use serde_json::{json, Value};
 use std::f32::consts::PI;
 use std::ffi::{OsStr, OsString};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+mod common;
+
+use common::{render, stderr};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sahara-lights-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn render<S: AsRef<OsStr>>(args: &[S]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_render"))
-        .args(args)
-        .output()
-        .expect("run render")
+    common::scratch("lights", name)
 }
 
 fn os<S: AsRef<OsStr> + ?Sized>(s: &S) -> OsString {
     s.as_ref().to_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 fn base64(bytes: &[u8]) -> String {
